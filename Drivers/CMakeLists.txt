@@ -1,0 +1,2 @@
+add_executable(PouredColumn Demo/PouredColumn.cpp)
+target_link_libraries(PouredColumn PRIVATE JanssenKernel janssen_options)

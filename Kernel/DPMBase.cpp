@@ -1,0 +1,210 @@
+#include "DPMBase.h"
+
+#include "IO/StateDump.h"
+#include "Interactions/NumericalInstability.h"
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace janssen {
+
+void DPMBase::setTimeStep(double timeStep) {
+    if (!(timeStep > 0.0) || !std::isfinite(timeStep)) {
+        std::ostringstream message;
+        message << "time step " << timeStep << " is outside its allowed range (0, inf) s";
+        throw std::invalid_argument(message.str());
+    }
+    requestedTimeStep_ = timeStep;
+}
+
+void DPMBase::setTimeStepFraction(double fraction) {
+    if (!(fraction > 0.0 && fraction <= 0.2)) {
+        std::ostringstream message;
+        message << "time step fraction " << fraction << " is outside its allowed range (0, 0.2] (dt <= tc/5)";
+        throw std::invalid_argument(message.str());
+    }
+    timeStepFraction_ = fraction;
+    requestedTimeStep_ = 0.0;
+}
+
+double DPMBase::smallestContactTime() const {
+    // The lightest particle of each species gives that species' shortest contact.
+    std::vector<double> lightest(species_.size(), std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        auto& m = lightest.at(particles_.species[i]);
+        m = std::min(m, particles_.mass[i]);
+    }
+    double smallest = std::numeric_limits<double>::infinity();
+    for (SpeciesIndex a = 0; a < species_.size(); ++a) {
+        if (!std::isfinite(lightest[a])) {
+            continue;
+        }
+        for (SpeciesIndex b = a; b < species_.size(); ++b) {
+            if (std::isfinite(lightest[b])) {
+                const double reducedMass = lightest[a] * lightest[b] / (lightest[a] + lightest[b]);
+                smallest = std::min(smallest, species_.pairLaw(a, b).contactTime(reducedMass));
+            }
+        }
+        for (std::size_t w = 0; w < walls_.size(); ++w) {
+            smallest = std::min(smallest, species_.pairLaw(a, walls_[w].species()).contactTime(lightest[a]));
+        }
+    }
+    return smallest;
+}
+
+void DPMBase::initialize() {
+    if (!initialized_) {
+        setupInitialConditions();
+    }
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        if (particles_.species[i] >= species_.size()) {
+            throw std::invalid_argument("particle " + std::to_string(i) + " has species " +
+                                        std::to_string(particles_.species[i]) + ", but only " +
+                                        std::to_string(species_.size()) + " species exist");
+        }
+    }
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        if (walls_[w].species() >= species_.size()) {
+            throw std::invalid_argument("wall '" + walls_[w].name() + "' has a species that does not exist");
+        }
+    }
+    const double contactTime = smallestContactTime();
+    if (requestedTimeStep_ > 0.0) {
+        timeStep_ = requestedTimeStep_;
+    } else if (std::isfinite(contactTime)) {
+        timeStep_ = timeStepFraction_ * contactTime;
+    } else {
+        throw std::invalid_argument("time step: no contact time to derive it from (no particles?); set it directly");
+    }
+    if (std::isfinite(contactTime)) {
+        const double ratio = timeStep_ / contactTime;
+        std::ostringstream detail;
+        detail << "time step dt = " << timeStep_ << " s is tc/" << 1.0 / ratio << " (smallest contact time tc = "
+               << contactTime << " s)";
+        if (ratio > 0.2 + 1e-12) {
+            throw std::invalid_argument(detail.str() + "; allowed: dt <= tc/5");
+        }
+        if (ratio > 0.05 + 1e-12) {
+            std::cerr << "warning: " << detail.str() << "; above tc/20 collisions lose accuracy\n";
+        }
+    }
+    rotation_ = species_.anyFriction();
+    interactions_.rebuild(particles_, walls_);
+    interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
+    initialized_ = true;
+}
+
+void DPMBase::refreshForces() {
+    interactions_.invalidate();
+    interactions_.rebuildIfNeeded(particles_, walls_);
+    interactions_.computeForces(particles_, walls_, species_, gravity_, 0.0);
+}
+
+void DPMBase::kick(double halfTimeStep) {
+    const std::size_t n = particles_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        particles_.velocity[i] += (halfTimeStep * particles_.inverseMass[i]) * particles_.force[i];
+    }
+    if (rotation_) {
+        for (std::size_t i = 0; i < n; ++i) {
+            particles_.angularVelocity[i] += (halfTimeStep * particles_.inverseInertia[i]) * particles_.torque[i];
+        }
+    }
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        walls_[w].kick(halfTimeStep);
+    }
+}
+
+void DPMBase::drift() {
+    const std::size_t n = particles_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        particles_.position[i] += timeStep_ * particles_.velocity[i];
+    }
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        walls_[w].drift(time_ + timeStep_, timeStep_);
+    }
+}
+
+void DPMBase::timeStep() {
+    if (!initialized_) {
+        initialize();
+    }
+    actionsBeforeTimeStep();
+    const double half = 0.5 * timeStep_;
+    kick(half);
+    drift();
+    time_ += timeStep_;
+    ++step_;
+    interactions_.rebuildIfNeeded(particles_, walls_);
+    interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
+    kick(half);
+    if (stabilityCheckInterval_ > 0 && step_ % stabilityCheckInterval_ == 0) {
+        checkStability();
+    }
+    actionsAfterTimeStep();
+}
+
+void DPMBase::checkStability() {
+    const ContactStatistics stats = contactStatistics();
+    if (!(stats.maxRelativeOverlap <= maxRelativeOverlap_)) {
+        std::ostringstream message;
+        message << "runaway overlap: the largest overlap is " << stats.maxRelativeOverlap
+                << " of a particle diameter (limit " << maxRelativeOverlap_ << ") at t = " << time_
+                << " s; the time step is too large for the contact stiffness, or the contacts too soft for the load";
+        throw NumericalInstability(message.str());
+    }
+    if (!overlapWarned_ && stats.maxRelativeOverlap > overlapWarning_) {
+        std::cerr << "warning: the largest overlap is " << stats.maxRelativeOverlap << " of a particle diameter (above "
+                  << overlapWarning_ << ") at t = " << time_ << " s: contacts are very soft for this load\n";
+        overlapWarned_ = true;
+    }
+}
+
+int DPMBase::solve() {
+    try {
+        if (!initialized_) {
+            initialize();
+        }
+        const std::uint64_t outputEvery =
+            outputInterval_ > 0.0 ? std::max<std::uint64_t>(1, std::llround(outputInterval_ / timeStep_)) : 0;
+        writeOutput();
+        // Stop within half a step of timeMax, so round-off in the sum of steps does not add a step.
+        while (time_ < timeMax_ - 0.5 * timeStep_ && continueSolve()) {
+            timeStep();
+            if (outputEvery > 0 && step_ % outputEvery == 0) {
+                writeOutput();
+            }
+        }
+        return 0;
+    } catch (const NumericalInstability& error) {
+        std::cerr << "error: numerical blow-up: " << error.what() << "\n";
+        try {
+            std::cerr << "state dumped to " << dumpState(error.what()) << "\n";
+        } catch (const std::exception& dumpError) {
+            std::cerr << "(the state dump failed too: " << dumpError.what() << ")\n";
+        }
+        return 3;
+    }
+}
+
+std::string DPMBase::stateDumpPath() const { return outputDirectory_ + "/" + name_ + "_blowup.csv"; }
+
+std::string DPMBase::dumpState(const std::string& reason) {
+    const std::string path = stateDumpPath();
+    writeParticleStateCsv(path, particles_, time_, step_, reason);
+    return path;
+}
+
+double DPMBase::totalEnergy() const {
+    double potential = 0.0;
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        potential -= particles_.mass[i] * gravity_.dot(particles_.position[i]);
+    }
+    return particles_.kineticEnergy() + contactStatistics().elasticEnergy + potential;
+}
+
+} // namespace janssen

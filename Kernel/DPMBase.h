@@ -1,0 +1,141 @@
+#pragma once
+/// \file DPMBase.h
+/// The simulation: it owns species, particles, walls and interactions, and runs the time loop.
+/// An experiment is a subclass that overrides the hooks (MercuryDPM's driver pattern):
+///
+///     class Drop : public janssen::DPMBase {
+///         void setupInitialConditions() override { /* species, walls, particles */ }
+///         void actionsAfterTimeStep() override   { /* measure, move things */ }
+///         void writeOutput() override            { /* called every output interval */ }
+///     };
+///
+/// Time integration is velocity Verlet for translation and rotation (kick, drift, forces, kick).
+/// The time step is set directly or as a fraction of the smallest contact time of the scene.
+
+#include "Interactions/InteractionHandler.h"
+#include "Math/RandomGenerator.h"
+#include "Particles/ParticleHandler.h"
+#include "Species/SpeciesHandler.h"
+#include "Walls/WallHandler.h"
+
+#include <cstdint>
+#include <string>
+
+namespace janssen {
+
+class DPMBase {
+public:
+    DPMBase() = default;
+    virtual ~DPMBase() = default;
+    DPMBase(const DPMBase&) = delete;
+    DPMBase& operator=(const DPMBase&) = delete;
+
+    /// Sets up (unless already initialised), then steps until timeMax or until continueSolve()
+    /// returns false. Returns 0 on success and 3 after a numerical blow-up, which it reports on
+    /// stderr together with the file it dumped the state to.
+    int solve();
+
+    /// Calls setupInitialConditions (once), checks the scene, chooses the time step, builds the
+    /// contact lists and computes the initial forces. Throws std::invalid_argument on a bad scene.
+    void initialize();
+    bool isInitialized() const { return initialized_; }
+    /// One velocity-Verlet step, with the before/after hooks. Throws NumericalInstability.
+    void timeStep();
+
+    // ---- Hooks for drivers ----
+    virtual void setupInitialConditions() {}
+    virtual void actionsBeforeTimeStep() {}
+    virtual void actionsAfterTimeStep() {}
+    /// Called after initialisation and then every output interval.
+    virtual void writeOutput() {}
+    /// Return false to end the run early (e.g. once a bed has settled).
+    virtual bool continueSolve() const { return true; }
+    /// Writes the state after a blow-up; returns the file it wrote. The default writes a CSV of the
+    /// particles to stateDumpPath().
+    virtual std::string dumpState(const std::string& reason);
+
+    // ---- Settings ----
+    void setName(std::string name) { name_ = std::move(name); }
+    const std::string& name() const { return name_; }
+    void setOutputDirectory(std::string directory) { outputDirectory_ = std::move(directory); }
+    const std::string& outputDirectory() const { return outputDirectory_; }
+    void setGravity(const Vec3& gravity) { gravity_ = gravity; }
+    const Vec3& gravity() const { return gravity_; }
+    void setTimeMax(double timeMax) { timeMax_ = timeMax; }
+    double timeMax() const { return timeMax_; }
+    /// Fixes the time step [s]. Overrides any fraction.
+    void setTimeStep(double timeStep);
+    /// Time step = fraction x smallest contact time of the scene (default 1/50).
+    void setTimeStepFraction(double fraction);
+    /// Time between writeOutput calls [s]; <= 0 means only at the start.
+    void setOutputInterval(double interval) { outputInterval_ = interval; }
+    double outputInterval() const { return outputInterval_; }
+    /// Steps between blow-up checks of the overlaps (the NaN check runs every step).
+    void setStabilityCheckInterval(std::uint64_t steps) { stabilityCheckInterval_ = steps; }
+    /// Overlap / diameter above which the run is declared blown up (default 0.5).
+    void setMaxRelativeOverlap(double limit) { maxRelativeOverlap_ = limit; }
+    /// Overlap / diameter above which a warning is printed once (default 0.1).
+    void setOverlapWarningThreshold(double threshold) { overlapWarning_ = threshold; }
+
+    // ---- State ----
+    double time() const { return time_; }
+    std::uint64_t step() const { return step_; }
+    double timeStepSize() const { return timeStep_; }
+    /// Smallest contact time over the species pairs that the scene's particles and walls use.
+    double smallestContactTime() const;
+    /// Restores time and step counter (restart files).
+    void setClock(double time, std::uint64_t step) {
+        time_ = time;
+        step_ = step;
+    }
+
+    SpeciesHandler& species() { return species_; }
+    const SpeciesHandler& species() const { return species_; }
+    ParticleHandler& particles() { return particles_; }
+    const ParticleHandler& particles() const { return particles_; }
+    WallHandler& walls() { return walls_; }
+    const WallHandler& walls() const { return walls_; }
+    InteractionHandler& interactions() { return interactions_; }
+    const InteractionHandler& interactions() const { return interactions_; }
+    RandomGenerator& random() { return random_; }
+
+    ContactStatistics contactStatistics() const { return interactions_.statistics(particles_, walls_, species_); }
+    /// Kinetic plus elastic energy plus potential energy in gravity (zero at the origin).
+    double totalEnergy() const;
+
+    /// After particles or walls were added or moved by hand: recompute lists and forces.
+    void refreshForces();
+
+protected:
+    /// The path a blow-up dump goes to: <outputDirectory>/<name>_blowup.csv.
+    std::string stateDumpPath() const;
+
+private:
+    void checkStability();
+    void kick(double halfTimeStep);
+    void drift();
+
+    std::string name_ = "simulation";
+    std::string outputDirectory_ = ".";
+    SpeciesHandler species_;
+    ParticleHandler particles_;
+    WallHandler walls_;
+    InteractionHandler interactions_;
+    RandomGenerator random_;
+    Vec3 gravity_ = Vec3(0.0, 0.0, -9.81);
+    double time_ = 0.0;
+    std::uint64_t step_ = 0;
+    double timeStep_ = 0.0;
+    double requestedTimeStep_ = 0.0;
+    double timeStepFraction_ = 1.0 / 50.0;
+    double timeMax_ = 0.0;
+    double outputInterval_ = 0.0;
+    std::uint64_t stabilityCheckInterval_ = 1000;
+    double maxRelativeOverlap_ = 0.5;
+    double overlapWarning_ = 0.1;
+    bool overlapWarned_ = false;
+    bool rotation_ = true;
+    bool initialized_ = false;
+};
+
+} // namespace janssen

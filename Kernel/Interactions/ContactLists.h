@@ -1,0 +1,39 @@
+#pragma once
+/// \file ContactLists.h
+/// The persistent lists that the force loops walk: a Verlet list of particle pairs and, per wall,
+/// the particles near it. Each entry carries its contact's tangential spring, which is zero while
+/// the pair does not touch. The lists hold every pair closer than the interaction distance plus a
+/// skin, so they stay valid until some particle has moved half the skin.
+
+#include "Math/Vec3.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace janssen {
+
+/// Half Verlet list in compressed-row form: the partners j > i of particle i are
+/// partner[rowStart[i] .. rowStart[i+1]), in increasing order of j.
+struct PairList {
+    std::vector<std::uint32_t> rowStart;
+    std::vector<std::uint32_t> partner;
+    std::vector<Vec3> spring;
+
+    std::size_t size() const { return partner.size(); }
+};
+
+/// Particles near one wall, in increasing index order, each with its tangential spring.
+struct WallCandidateList {
+    std::vector<std::uint32_t> particle;
+    std::vector<Vec3> spring;
+};
+
+/// A tangential spring recorded outside the lists (for restart files, and to carry springs over a
+/// change of particle numbering).
+struct StoredSpring {
+    std::uint32_t first = 0;  ///< particle i (pairs) or wall index (wall contacts)
+    std::uint32_t second = 0; ///< particle j > i (pairs) or the particle (wall contacts)
+    Vec3 spring = Vec3::Zero();
+};
+
+} // namespace janssen

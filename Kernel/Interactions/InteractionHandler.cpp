@@ -1,0 +1,396 @@
+#include "Interactions/InteractionHandler.h"
+
+#include "Interactions/NumericalInstability.h"
+#include "Interactions/TangentialSpring.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace janssen {
+
+namespace {
+
+bool bySpringKey(const StoredSpring& a, const StoredSpring& b) {
+    return a.first != b.first ? a.first < b.first : a.second < b.second;
+}
+
+/// Walks a sorted list of stored springs alongside a list being built in the same order and hands
+/// out the spring of each key that is found (zero otherwise).
+class SpringMerger {
+public:
+    explicit SpringMerger(const std::vector<StoredSpring>& sorted) : sorted_(sorted) {}
+    Vec3 take(std::uint32_t first, std::uint32_t second) {
+        const StoredSpring key{first, second, Vec3::Zero()};
+        while (next_ < sorted_.size() && bySpringKey(sorted_[next_], key)) {
+            ++next_;
+        }
+        if (next_ < sorted_.size() && sorted_[next_].first == first && sorted_[next_].second == second) {
+            return sorted_[next_++].spring;
+        }
+        return Vec3::Zero();
+    }
+
+private:
+    const std::vector<StoredSpring>& sorted_;
+    std::size_t next_ = 0;
+};
+
+} // namespace
+
+bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls) {
+    bool stale = !valid_ || positionAtBuild_.size() != particles.size() || wallOffsetAtBuild_.size() != walls.size();
+    double maxDisplacementSquared = 0.0;
+    if (!stale) {
+        for (std::size_t i = 0; i < particles.size(); ++i) {
+            maxDisplacementSquared =
+                std::max(maxDisplacementSquared, (particles.position[i] - positionAtBuild_[i]).squaredNorm());
+        }
+        // NaN fails every comparison, so test for "not below" rather than "above".
+        if (!(maxDisplacementSquared < 1e300)) {
+            throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+        }
+        const double halfSkin = 0.5 * skin_;
+        stale = maxDisplacementSquared > halfSkin * halfSkin;
+        const double maxDisplacement = std::sqrt(maxDisplacementSquared);
+        for (std::size_t w = 0; w < walls.size() && !stale; ++w) {
+            const double offset = walls[w].normal().dot(walls[w].origin());
+            stale = std::abs(offset - wallOffsetAtBuild_[w]) + maxDisplacement > skin_;
+        }
+    }
+    if (stale) {
+        rebuild(particles, walls);
+    }
+    return stale;
+}
+
+void InteractionHandler::rebuild(const ParticleHandler& particles, const WallHandler& walls) {
+    for (const Vec3& x : particles.position) {
+        if (!x.allFinite()) {
+            throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+        }
+    }
+    const double maxDiameter = 2.0 * particles.maxRadius();
+    skin_ = requestedSkin_ > 0.0 ? requestedSkin_ : 0.1 * (maxDiameter > 0.0 ? maxDiameter : 1.0);
+
+    // Collect every spring that must survive: those in the current lists (particles are only ever
+    // appended, so their indices stay valid) and any restored from a file.
+    std::vector<StoredSpring> carriedPairs = pairSprings();
+    std::vector<StoredSpring> carriedWalls = wallSprings();
+    carriedPairs.insert(carriedPairs.end(), pendingPairSprings_.begin(), pendingPairSprings_.end());
+    carriedWalls.insert(carriedWalls.end(), pendingWallSprings_.begin(), pendingWallSprings_.end());
+    pendingPairSprings_.clear();
+    pendingWallSprings_.clear();
+    std::sort(carriedPairs.begin(), carriedPairs.end(), bySpringKey);
+    std::sort(carriedWalls.begin(), carriedWalls.end(), bySpringKey);
+
+    rebuildPairs(particles, carriedPairs);
+    rebuildWalls(particles, walls, carriedWalls);
+
+    positionAtBuild_ = particles.position;
+    wallOffsetAtBuild_.resize(walls.size());
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        wallOffsetAtBuild_[w] = walls[w].normal().dot(walls[w].origin());
+    }
+    valid_ = true;
+    ++rebuildCount_;
+}
+
+void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried) {
+    const std::size_t n = particles.size();
+    const double maxDiameter = 2.0 * particles.maxRadius();
+    grid_.build(particles.position, std::max(maxDiameter + skin_, 1e-12));
+
+    pairs_.rowStart.assign(n + 1, 0);
+    pairs_.partner.clear();
+    pairs_.spring.clear();
+    SpringMerger merger(carried);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3& xi = particles.position[i];
+        const double ri = particles.radius[i];
+        const std::size_t rowBegin = pairs_.partner.size();
+        grid_.forEachNearby(xi, [&](std::uint32_t j) {
+            if (j <= i) {
+                return;
+            }
+            const double reach = ri + particles.radius[j] + skin_;
+            if ((xi - particles.position[j]).squaredNorm() < reach * reach) {
+                pairs_.partner.push_back(j);
+            }
+        });
+        std::sort(pairs_.partner.begin() + static_cast<std::ptrdiff_t>(rowBegin), pairs_.partner.end());
+        for (std::size_t e = rowBegin; e < pairs_.partner.size(); ++e) {
+            pairs_.spring.push_back(merger.take(static_cast<std::uint32_t>(i), pairs_.partner[e]));
+        }
+        pairs_.rowStart[i + 1] = static_cast<std::uint32_t>(pairs_.partner.size());
+    }
+}
+
+void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const WallHandler& walls,
+                                      std::vector<StoredSpring>& carried) {
+    wallLists_.resize(walls.size());
+    SpringMerger merger(carried);
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        WallCandidateList& list = wallLists_[w];
+        list.particle.clear();
+        list.spring.clear();
+        for (std::size_t i = 0; i < particles.size(); ++i) {
+            if (walls[w].distance(particles.position[i]) < particles.radius[i] + skin_) {
+                list.particle.push_back(static_cast<std::uint32_t>(i));
+                list.spring.push_back(merger.take(static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(i)));
+            }
+        }
+    }
+}
+
+void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
+                                       const Vec3& gravity, double timeStep) {
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        particles.force[i] = particles.mass[i] * gravity;
+        particles.torque[i].setZero();
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        walls[w].resetForce();
+    }
+    if (species.anyFriction()) {
+        computePairForces<true>(particles, species, timeStep);
+        computeWallForces<true>(particles, walls, species, timeStep);
+    } else {
+        computePairForces<false>(particles, species, timeStep);
+        computeWallForces<false>(particles, walls, species, timeStep);
+    }
+}
+
+// The particle-particle force loop. n points from j to i; the contact point sits in the middle of
+// the overlap, a_i = r_i - delta/2 from the centre of i and a_j = r_j - delta/2 from that of j.
+template <bool Friction>
+void InteractionHandler::computePairForces(ParticleHandler& particles, const SpeciesHandler& species,
+                                           double timeStep) {
+    const Vec3* x = particles.position.data();
+    const Vec3* v = particles.velocity.data();
+    const Vec3* w = particles.angularVelocity.data();
+    const double* r = particles.radius.data();
+    const double* inverseMass = particles.inverseMass.data();
+    const SpeciesIndex* s = particles.species.data();
+    Vec3* f = particles.force.data();
+    Vec3* t = particles.torque.data();
+    const std::size_t n = particles.size();
+
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 xi = x[i];
+        const double ri = r[i];
+        for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+            const std::uint32_t j = pairs_.partner[e];
+            const Vec3 separation = xi - x[j];
+            const double distanceSquared = separation.squaredNorm();
+            const double touching = ri + r[j];
+            if (distanceSquared >= touching * touching) {
+                if constexpr (Friction) {
+                    pairs_.spring[e].setZero();
+                }
+                continue;
+            }
+            const double distance = std::sqrt(distanceSquared);
+            const Vec3 normal = separation / distance;
+            const double overlap = touching - distance;
+            const LinearViscoelasticFrictionLaw& law = species.pairLaw(s[i], s[j]);
+            const double reducedMass = 1.0 / (inverseMass[i] + inverseMass[j]);
+            const double massScale = law.massScale(reducedMass);
+            const double stiffness = massScale * law.stiffnessPerMass();
+            const double damping = massScale * law.dampingPerMass();
+
+            if constexpr (Friction) {
+                const double armI = ri - 0.5 * overlap;
+                const double armJ = r[j] - 0.5 * overlap;
+                const Vec3 relativeVelocity = v[i] - v[j] - (armI * w[i] + armJ * w[j]).cross(normal);
+                const double normalVelocity = relativeVelocity.dot(normal);
+                const double normalForce = stiffness * overlap - damping * normalVelocity;
+                const Vec3 tangentialVelocity = relativeVelocity - normalVelocity * normal;
+                const Vec3 tangential =
+                    tangentialForce(pairs_.spring[e], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
+                                    law.tangentialDampingRatio() * damping,
+                                    law.slidingFriction() * std::abs(normalForce), timeStep);
+                const Vec3 total = normalForce * normal + tangential;
+                f[i] += total;
+                f[j] -= total;
+                const Vec3 lever = normal.cross(tangential);
+                t[i] -= armI * lever;
+                t[j] -= armJ * lever;
+            } else {
+                const double normalVelocity = (v[i] - v[j]).dot(normal);
+                const Vec3 total = (stiffness * overlap - damping * normalVelocity) * normal;
+                f[i] += total;
+                f[j] -= total;
+            }
+        }
+    }
+}
+
+// The particle-wall force loop. The contact normal m = -n_wall points from the wall to the particle.
+template <bool Friction>
+void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandler& walls,
+                                           const SpeciesHandler& species, double timeStep) {
+    for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+        InfiniteWall& wall = walls[wi];
+        WallCandidateList& list = wallLists_[wi];
+        const Vec3 normal = -wall.normal();
+        const Vec3 wallVelocity = wall.velocity();
+        Vec3 wallForce = Vec3::Zero();
+        Vec3 wallTorque = Vec3::Zero();
+        for (std::size_t k = 0; k < list.particle.size(); ++k) {
+            const std::uint32_t i = list.particle[k];
+            const Vec3& xi = particles.position[i];
+            const double ri = particles.radius[i];
+            const double overlap = ri - wall.distance(xi);
+            if (overlap <= 0.0) {
+                if constexpr (Friction) {
+                    list.spring[k].setZero();
+                }
+                continue;
+            }
+            const LinearViscoelasticFrictionLaw& law = species.pairLaw(particles.species[i], wall.species());
+            const double massScale = law.massScale(particles.mass[i]);
+            const double stiffness = massScale * law.stiffnessPerMass();
+            const double damping = massScale * law.dampingPerMass();
+            const double arm = ri - 0.5 * overlap;
+            Vec3 total;
+            if constexpr (Friction) {
+                const Vec3 relativeVelocity =
+                    particles.velocity[i] - wallVelocity - arm * particles.angularVelocity[i].cross(normal);
+                const double normalVelocity = relativeVelocity.dot(normal);
+                const double normalForce = stiffness * overlap - damping * normalVelocity;
+                const Vec3 tangentialVelocity = relativeVelocity - normalVelocity * normal;
+                const Vec3 tangential =
+                    tangentialForce(list.spring[k], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
+                                    law.tangentialDampingRatio() * damping,
+                                    law.slidingFriction() * std::abs(normalForce), timeStep);
+                total = normalForce * normal + tangential;
+                particles.torque[i] -= arm * normal.cross(tangential);
+            } else {
+                const double normalVelocity = (particles.velocity[i] - wallVelocity).dot(normal);
+                total = (stiffness * overlap - damping * normalVelocity) * normal;
+            }
+            particles.force[i] += total;
+            const Vec3 contactPoint = xi - arm * normal;
+            wallForce -= total;
+            wallTorque -= (contactPoint - wall.origin()).cross(total);
+        }
+        wall.addForce(wallForce, wallTorque);
+    }
+}
+
+ContactStatistics InteractionHandler::statistics(const ParticleHandler& particles, const WallHandler& walls,
+                                                 const SpeciesHandler& species) const {
+    ContactStatistics stats;
+    if (!valid_) {
+        return stats;
+    }
+    double relativeOverlapSum = 0.0;
+    auto record = [&](double overlap, double diameter, double stiffness, double tangentialStiffness,
+                      const Vec3& spring) {
+        stats.maxOverlap = std::max(stats.maxOverlap, overlap);
+        stats.maxRelativeOverlap = std::max(stats.maxRelativeOverlap, overlap / diameter);
+        relativeOverlapSum += overlap / diameter;
+        stats.elasticEnergy += 0.5 * stiffness * overlap * overlap + 0.5 * tangentialStiffness * spring.squaredNorm();
+    };
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+            const std::uint32_t j = pairs_.partner[e];
+            const double overlap =
+                particles.radius[i] + particles.radius[j] - (particles.position[i] - particles.position[j]).norm();
+            if (overlap <= 0.0) {
+                continue;
+            }
+            const auto& law = species.pairLaw(particles.species[i], particles.species[j]);
+            const double reducedMass = 1.0 / (particles.inverseMass[i] + particles.inverseMass[j]);
+            ++stats.particleContacts;
+            record(overlap, 2.0 * std::min(particles.radius[i], particles.radius[j]), law.normalStiffness(reducedMass),
+                   law.tangentialStiffness(reducedMass), pairs_.spring[e]);
+        }
+    }
+    for (std::size_t w = 0; w < walls.size() && w < wallLists_.size(); ++w) {
+        const auto& list = wallLists_[w];
+        for (std::size_t k = 0; k < list.particle.size(); ++k) {
+            const std::uint32_t i = list.particle[k];
+            const double overlap = particles.radius[i] - walls[w].distance(particles.position[i]);
+            if (overlap <= 0.0) {
+                continue;
+            }
+            const auto& law = species.pairLaw(particles.species[i], walls[w].species());
+            ++stats.wallContacts;
+            record(overlap, 2.0 * particles.radius[i], law.normalStiffness(particles.mass[i]),
+                   law.tangentialStiffness(particles.mass[i]), list.spring[k]);
+        }
+    }
+    const std::size_t contacts = stats.particleContacts + stats.wallContacts;
+    stats.meanRelativeOverlap = contacts > 0 ? relativeOverlapSum / static_cast<double>(contacts) : 0.0;
+    return stats;
+}
+
+Vec3 InteractionHandler::pairSpring(std::uint32_t i, std::uint32_t j) const {
+    if (i > j) {
+        std::swap(i, j);
+    }
+    if (!valid_ || i + 1 >= pairs_.rowStart.size()) {
+        return Vec3::Zero();
+    }
+    const auto begin = pairs_.partner.begin() + pairs_.rowStart[i];
+    const auto end = pairs_.partner.begin() + pairs_.rowStart[i + 1];
+    const auto found = std::lower_bound(begin, end, j);
+    if (found == end || *found != j) {
+        return Vec3::Zero();
+    }
+    return pairs_.spring[static_cast<std::size_t>(found - pairs_.partner.begin())];
+}
+
+Vec3 InteractionHandler::wallSpring(std::size_t w, std::uint32_t i) const {
+    if (!valid_ || w >= wallLists_.size()) {
+        return Vec3::Zero();
+    }
+    const auto& list = wallLists_[w];
+    const auto found = std::lower_bound(list.particle.begin(), list.particle.end(), i);
+    if (found == list.particle.end() || *found != i) {
+        return Vec3::Zero();
+    }
+    return list.spring[static_cast<std::size_t>(found - list.particle.begin())];
+}
+
+std::vector<StoredSpring> InteractionHandler::pairSprings() const {
+    std::vector<StoredSpring> springs;
+    for (std::size_t i = 0; i + 1 < pairs_.rowStart.size(); ++i) {
+        for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+            if (!pairs_.spring[e].isZero(0.0)) {
+                springs.push_back({static_cast<std::uint32_t>(i), pairs_.partner[e], pairs_.spring[e]});
+            }
+        }
+    }
+    return springs;
+}
+
+std::vector<StoredSpring> InteractionHandler::wallSprings() const {
+    std::vector<StoredSpring> springs;
+    for (std::size_t w = 0; w < wallLists_.size(); ++w) {
+        for (std::size_t k = 0; k < wallLists_[w].particle.size(); ++k) {
+            if (!wallLists_[w].spring[k].isZero(0.0)) {
+                springs.push_back({static_cast<std::uint32_t>(w), wallLists_[w].particle[k], wallLists_[w].spring[k]});
+            }
+        }
+    }
+    return springs;
+}
+
+void InteractionHandler::restoreSprings(std::vector<StoredSpring> pairs, std::vector<StoredSpring> walls) {
+    for (auto& spring : pairs) {
+        if (spring.first > spring.second) {
+            std::swap(spring.first, spring.second);
+        }
+    }
+    pendingPairSprings_ = std::move(pairs);
+    pendingWallSprings_ = std::move(walls);
+    // The current lists' springs are replaced, not merged: a restore describes the whole state.
+    pairs_ = PairList{};
+    wallLists_.clear();
+    valid_ = false;
+}
+
+} // namespace janssen

@@ -1,0 +1,75 @@
+#include "Interactions/LinkedCellGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace janssen {
+
+std::array<int, 3> LinkedCellGrid::cellOf(const Vec3& x) const {
+    std::array<int, 3> c{};
+    for (int d = 0; d < 3; ++d) {
+        const double scaled = std::floor((x[d] - lower_[d]) * inverseCellSize_);
+        c[d] = static_cast<int>(std::clamp(scaled, 0.0, static_cast<double>(dims_[d] - 1)));
+    }
+    return c;
+}
+
+void LinkedCellGrid::build(const std::vector<Vec3>& positions, double minimumCellSize) {
+    if (!(minimumCellSize > 0.0) || !std::isfinite(minimumCellSize)) {
+        throw std::invalid_argument("linked cells: cell size must be positive and finite");
+    }
+    Vec3 lower = Vec3::Constant(0.0);
+    Vec3 upper = Vec3::Constant(0.0);
+    if (!positions.empty()) {
+        lower = positions.front();
+        upper = positions.front();
+        for (const Vec3& p : positions) {
+            lower = lower.cwiseMin(p);
+            upper = upper.cwiseMax(p);
+        }
+    }
+    if (!lower.allFinite() || !upper.allFinite()) {
+        throw std::runtime_error("linked cells: a particle position is not finite");
+    }
+    lower_ = lower;
+    const Vec3 extent = upper - lower;
+    // Enlarge the cells while the grid would hold far more cells than particles.
+    const double maxCells = std::max<double>(64.0, 2.0 * static_cast<double>(positions.size()));
+    cellSize_ = minimumCellSize;
+    for (;;) {
+        double cells = 1.0;
+        for (int d = 0; d < 3; ++d) {
+            cells *= std::floor(extent[d] / cellSize_) + 1.0;
+        }
+        if (cells <= maxCells) {
+            break;
+        }
+        cellSize_ *= 1.25;
+    }
+    inverseCellSize_ = 1.0 / cellSize_;
+    for (int d = 0; d < 3; ++d) {
+        dims_[d] = static_cast<int>(std::floor(extent[d] / cellSize_)) + 1;
+    }
+    const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+
+    // Counting sort of the particles by cell.
+    cellStart_.assign(cells + 1, 0);
+    cellOfParticle_.resize(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const auto c = cellOf(positions[i]);
+        const auto cell = static_cast<std::uint32_t>(linearIndex(c[0], c[1], c[2]));
+        cellOfParticle_[i] = cell;
+        ++cellStart_[cell + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+        cellStart_[c + 1] += cellStart_[c];
+    }
+    cellParticles_.resize(positions.size());
+    std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        cellParticles_[fill[cellOfParticle_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+}
+
+} // namespace janssen

@@ -1,0 +1,42 @@
+#pragma once
+/// \file TangentialSpring.h
+/// The tangential part of the contact law (paper Eq. 4 with the Coulomb limit), shared by
+/// particle-particle and particle-wall contacts.
+
+#include "Math/Vec3.h"
+
+#include <cmath>
+
+namespace janssen {
+
+/// Returns the tangential force f_t = -kt xi - gamma_t v_t, limited to |f_t| <= coulombLimit, and
+/// advances the spring xi by one step.
+///
+/// - Before use, xi is turned into the current tangent plane (normal n): its normal component is
+///   removed and its length restored, so a contact that rotates as a whole keeps its stored
+///   elastic energy instead of losing the part that left the plane.
+/// - If the trial force exceeds the Coulomb limit, the force is scaled back onto the limit and the
+///   spring is reset to the length that gives exactly that force (the contact slides); otherwise
+///   the spring stretches by v_t dt (the contact sticks).
+inline Vec3 tangentialForce(Vec3& spring, const Vec3& n, const Vec3& tangentialVelocity, double stiffness,
+                            double damping, double coulombLimit, double timeStep) {
+    const double lengthSquared = spring.squaredNorm();
+    if (lengthSquared > 0.0) {
+        spring -= spring.dot(n) * n;
+        const double projectedSquared = spring.squaredNorm();
+        if (projectedSquared > 0.0) {
+            spring *= std::sqrt(lengthSquared / projectedSquared);
+        }
+    }
+    Vec3 force = -stiffness * spring - damping * tangentialVelocity;
+    const double forceSquared = force.squaredNorm();
+    if (forceSquared > coulombLimit * coulombLimit) {
+        force *= coulombLimit / std::sqrt(forceSquared);
+        spring = -(force + damping * tangentialVelocity) / stiffness;
+    } else {
+        spring += tangentialVelocity * timeStep;
+    }
+    return force;
+}
+
+} // namespace janssen

@@ -1,0 +1,18 @@
+#pragma once
+/// \file LinearViscoelasticFrictionSpecies.h
+/// A species: a named material (density) whose grains touch each other with a
+/// LinearViscoelasticFrictionLaw. Walls are species too; their density is not used.
+
+#include "Species/LinearViscoelasticFrictionLaw.h"
+
+#include <string>
+
+namespace janssen {
+
+struct LinearViscoelasticFrictionSpecies {
+    std::string name;
+    double density = 2500.0; ///< [kg/m^3]; > 0 for species that particles use
+    LinearViscoelasticFrictionLaw selfContact; ///< the law between two grains of this species
+};
+
+} // namespace janssen

@@ -1,0 +1,55 @@
+#pragma once
+/// \file BaseWall.h
+/// What every wall has, whatever its shape: a name (used for output columns), a species (for the
+/// particle-wall contact law), its velocity, and the force and torque that particles exerted on it
+/// in the last force evaluation. Motion is a per-step virtual hook (kick/drift), never per contact.
+
+#include "Math/Vec3.h"
+#include "Species/SpeciesHandler.h"
+
+#include <string>
+
+namespace janssen {
+
+class BaseWall {
+public:
+    BaseWall(std::string name, SpeciesIndex species) : name_(std::move(name)), species_(species) {}
+    virtual ~BaseWall() = default;
+    BaseWall(const BaseWall&) = delete;
+    BaseWall& operator=(const BaseWall&) = delete;
+
+    const std::string& name() const { return name_; }
+    SpeciesIndex species() const { return species_; }
+
+    /// Velocity of the wall's material (a translating wall: the same everywhere).
+    const Vec3& velocity() const { return velocity_; }
+
+    /// Sum of the forces particles exert on the wall, and their torque about the wall's origin,
+    /// from the last force evaluation (the particles feel the opposite).
+    const Vec3& force() const { return force_; }
+    const Vec3& torque() const { return torque_; }
+    void resetForce() {
+        force_.setZero();
+        torque_.setZero();
+    }
+    void addForce(const Vec3& force, const Vec3& torque) {
+        force_ += force;
+        torque_ += torque;
+    }
+
+    /// Time-integration hooks, called once per step by the integrator. A prescribed wall sets its
+    /// state from its motion law in drift; a free wall integrates its own equation of motion.
+    virtual void kick(double /*halfTimeStep*/) {}
+    virtual void drift(double /*newTime*/, double /*timeStep*/) {}
+
+protected:
+    Vec3 velocity_ = Vec3::Zero();
+
+private:
+    std::string name_;
+    SpeciesIndex species_;
+    Vec3 force_ = Vec3::Zero();
+    Vec3 torque_ = Vec3::Zero();
+};
+
+} // namespace janssen

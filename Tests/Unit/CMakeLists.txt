@@ -1,0 +1,7 @@
+# Every *Test.cpp in this folder is one GoogleTest file of the unit-test executable; CTest sees each
+# test case separately.
+file(GLOB unit_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
+add_executable(unit-tests ${unit_test_sources})
+target_link_libraries(unit-tests PRIVATE JanssenKernel janssen_options GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
