@@ -1,6 +1,7 @@
 #include "DPMBase.h"
 
 #include "IO/StateDump.h"
+#include "Integration/VelocityVerlet.h"
 #include "Interactions/NumericalInstability.h"
 
 #include <cmath>
@@ -105,25 +106,14 @@ void DPMBase::refreshForces() {
 }
 
 void DPMBase::kick(double halfTimeStep) {
-    const std::size_t n = particles_.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        particles_.velocity[i] += (halfTimeStep * particles_.inverseMass[i]) * particles_.force[i];
-    }
-    if (rotation_) {
-        for (std::size_t i = 0; i < n; ++i) {
-            particles_.angularVelocity[i] += (halfTimeStep * particles_.inverseInertia[i]) * particles_.torque[i];
-        }
-    }
+    kickParticles(particles_, halfTimeStep, rotation_);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(halfTimeStep);
     }
 }
 
 void DPMBase::drift() {
-    const std::size_t n = particles_.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        particles_.position[i] += timeStep_ * particles_.velocity[i];
-    }
+    driftParticles(particles_, timeStep_);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].drift(time_ + timeStep_, timeStep_);
     }

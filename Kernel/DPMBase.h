@@ -98,6 +98,7 @@ public:
     InteractionHandler& interactions() { return interactions_; }
     const InteractionHandler& interactions() const { return interactions_; }
     RandomGenerator& random() { return random_; }
+    const RandomGenerator& random() const { return random_; }
 
     ContactStatistics contactStatistics() const { return interactions_.statistics(particles_, walls_, species_); }
     /// Kinetic plus elastic energy plus potential energy in gravity (zero at the origin).

@@ -6,6 +6,7 @@
 
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
+#include "Interactions/TangentialSpring.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/WallHandler.h"
@@ -14,6 +15,18 @@
 #include <vector>
 
 namespace janssen {
+
+/// One contact as seen by analysis code (coarse-graining, statistics): the force on `first`
+/// (the particle, for wall contacts), where it acts, and the branch data.
+struct ContactView {
+    std::uint32_t first = 0;       ///< particle i
+    std::uint32_t second = 0;      ///< particle j, or the wall index when isWallContact
+    bool isWallContact = false;
+    Vec3 normal = Vec3::Zero();       ///< unit vector from j (or the wall) towards i
+    Vec3 contactPoint = Vec3::Zero(); ///< middle of the overlap
+    double overlap = 0.0;             ///< [m]
+    Vec3 force = Vec3::Zero();        ///< force on i [N]; j (or the wall) feels -force
+};
 
 /// Quantities that describe the current contact network; computed on demand, never in the force loop.
 struct ContactStatistics {
@@ -47,6 +60,13 @@ public:
 
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
                                  const SpeciesHandler& species) const;
+
+    /// Calls visit(const ContactView&) for every touching pair and particle-wall contact, with the
+    /// force the last computeForces applied (recomputed from the stored springs, which are not
+    /// changed). Velocity-dependent parts use the current velocities.
+    template <class Visitor>
+    void forEachContact(const ParticleHandler& particles, const WallHandler& walls, const SpeciesHandler& species,
+                        Visitor&& visit) const;
 
     /// The tangential spring between particles i and j (zero if they do not touch).
     Vec3 pairSpring(std::uint32_t i, std::uint32_t j) const;
@@ -84,5 +104,82 @@ private:
     std::vector<StoredSpring> pendingPairSprings_;
     std::vector<StoredSpring> pendingWallSprings_;
 };
+
+template <class Visitor>
+void InteractionHandler::forEachContact(const ParticleHandler& particles, const WallHandler& walls,
+                                        const SpeciesHandler& species, Visitor&& visit) const {
+    if (!valid_) {
+        return;
+    }
+    const bool friction = species.anyFriction();
+    ContactView view;
+    for (std::size_t i = 0; i + 1 < pairs_.rowStart.size(); ++i) {
+        for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+            const std::uint32_t j = pairs_.partner[e];
+            const Vec3 separation = particles.position[i] - particles.position[j];
+            const double distance = separation.norm();
+            const double overlap = particles.radius[i] + particles.radius[j] - distance;
+            if (overlap <= 0.0) {
+                continue;
+            }
+            const auto& law = species.pairLaw(particles.species[i], particles.species[j]);
+            const double reducedMass = 1.0 / (particles.inverseMass[i] + particles.inverseMass[j]);
+            const double k = law.normalStiffness(reducedMass);
+            const double gamma = law.normalDamping(reducedMass);
+            view.first = static_cast<std::uint32_t>(i);
+            view.second = j;
+            view.isWallContact = false;
+            view.normal = separation / distance;
+            view.overlap = overlap;
+            const double armI = particles.radius[i] - 0.5 * overlap;
+            const double armJ = particles.radius[j] - 0.5 * overlap;
+            view.contactPoint = particles.position[i] - armI * view.normal;
+            const Vec3 relative = particles.velocity[i] - particles.velocity[j] -
+                                  (armI * particles.angularVelocity[i] + armJ * particles.angularVelocity[j]).cross(view.normal);
+            const double normalVelocity = relative.dot(view.normal);
+            const double normalForce = k * overlap - gamma * normalVelocity;
+            view.force = normalForce * view.normal;
+            if (friction && law.hasFriction()) {
+                Vec3 spring = pairs_.spring[e];
+                view.force += tangentialForce(spring, view.normal, relative - normalVelocity * view.normal,
+                                              law.tangentialStiffnessRatio() * k, law.tangentialDampingRatio() * gamma,
+                                              law.slidingFriction() * std::abs(normalForce), 0.0);
+            }
+            visit(static_cast<const ContactView&>(view));
+        }
+    }
+    for (std::size_t w = 0; w < walls.size() && w < wallLists_.size(); ++w) {
+        const auto& list = wallLists_[w];
+        const Vec3 normal = -walls[w].normal();
+        for (std::size_t c = 0; c < list.particle.size(); ++c) {
+            const std::uint32_t i = list.particle[c];
+            const double overlap = particles.radius[i] - walls[w].distance(particles.position[i]);
+            if (overlap <= 0.0) {
+                continue;
+            }
+            const auto& law = species.pairLaw(particles.species[i], walls[w].species());
+            const double k = law.normalStiffness(particles.mass[i]);
+            const double gamma = law.normalDamping(particles.mass[i]);
+            const double arm = particles.radius[i] - 0.5 * overlap;
+            view.first = i;
+            view.second = static_cast<std::uint32_t>(w);
+            view.isWallContact = true;
+            view.normal = normal;
+            view.overlap = overlap;
+            view.contactPoint = particles.position[i] - arm * normal;
+            const Vec3 relative = particles.velocity[i] - walls[w].velocity() - arm * particles.angularVelocity[i].cross(normal);
+            const double normalVelocity = relative.dot(normal);
+            const double normalForce = k * overlap - gamma * normalVelocity;
+            view.force = normalForce * normal;
+            if (friction && law.hasFriction()) {
+                Vec3 spring = list.spring[c];
+                view.force += tangentialForce(spring, normal, relative - normalVelocity * normal,
+                                              law.tangentialStiffnessRatio() * k, law.tangentialDampingRatio() * gamma,
+                                              law.slidingFriction() * std::abs(normalForce), 0.0);
+            }
+            visit(static_cast<const ContactView&>(view));
+        }
+    }
+}
 
 } // namespace janssen

@@ -1,0 +1,64 @@
+#pragma once
+/// \file RestartFile.h
+/// Restart files: the complete state of a simulation (time and step, every particle, every wall's
+/// motion state, every contact's tangential spring, the random generator state and the resolved
+/// config), in a versioned binary format with a checksum. Continuing from one gives the same
+/// trajectory, bit for bit, as never having stopped.
+
+#include "Interactions/ContactLists.h"
+#include "Particles/ParticleHandler.h"
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace janssen {
+
+class DPMBase;
+
+/// A restart file that cannot be used; what() says which file and why.
+class RestartError : public std::runtime_error {
+public:
+    explicit RestartError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// The state of one wall as stored: its motion law is not stored (the driver rebuilds the walls
+/// from the config), only where it is and how fast it moves, plus any extra state a wall type has.
+struct WallState {
+    std::string name;
+    Vec3 origin = Vec3::Zero();
+    Vec3 velocity = Vec3::Zero();
+    std::vector<double> extra; ///< wall-type specific (e.g. a free wall's mass, friction state)
+};
+
+/// Everything a restart file holds.
+struct RestartData {
+    std::uint32_t formatVersion = 0;
+    double time = 0.0;
+    std::uint64_t step = 0;
+    double timeStep = 0.0;
+    ParticleHandler particles;
+    std::vector<WallState> walls;
+    std::vector<StoredSpring> pairSprings;
+    std::vector<StoredSpring> wallSprings;
+    std::string randomState;
+    std::string config; ///< the resolved config the run was made with (INI text)
+};
+
+/// The format version this build writes and reads.
+constexpr std::uint32_t restartFormatVersion = 1;
+
+/// Writes simulation's state to `path` atomically (to a temporary name, then renamed).
+void writeRestartFile(const std::string& path, const DPMBase& simulation, const std::string& resolvedConfig);
+
+/// Reads a restart file; throws RestartError for a missing, truncated, corrupt (checksum) or
+/// wrong-version file, with the path and the reason in the message.
+RestartData readRestartFile(const std::string& path);
+
+/// Puts a restart state into a simulation whose species and walls are already set up: replaces
+/// the particles, sets each wall's state (matched by name; a missing or extra wall is a
+/// RestartError), restores the springs, the clock and the random generator.
+void applyRestart(const RestartData& data, DPMBase& simulation);
+
+} // namespace janssen
