@@ -18,7 +18,8 @@ void writeParticleStateCsv(const std::string& path, const ParticleHandler& parti
     out << "index,species,radius,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz\n";
     for (std::size_t i = 0; i < particles.size(); ++i) {
         out << i << ',' << particles.species[i] << ',' << particles.radius[i];
-        for (const auto* array : {&particles.position, &particles.velocity, &particles.angularVelocity, &particles.force}) {
+        for (const auto* array :
+             {&particles.position, &particles.velocity, &particles.angularVelocity, &particles.force}) {
             const Vec3& v = (*array)[i];
             out << ',' << v[0] << ',' << v[1] << ',' << v[2];
         }

@@ -9,7 +9,8 @@ void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotatio
     }
     if (rotation) {
         for (std::size_t i = 0; i < n; ++i) {
-            particles.angularVelocity[i] += (halfTimeStep * particles.inverseInertia[i]) * particles.torque[i];
+            particles.angularVelocity[i] +=
+                (halfTimeStep * particles.inverseInertia[i]) * particles.torque[i];
         }
     }
 }

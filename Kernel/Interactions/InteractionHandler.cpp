@@ -39,7 +39,8 @@ private:
 } // namespace
 
 bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls) {
-    bool stale = !valid_ || positionAtBuild_.size() != particles.size() || wallOffsetAtBuild_.size() != walls.size();
+    bool stale =
+        !valid_ || positionAtBuild_.size() != particles.size() || wallOffsetAtBuild_.size() != walls.size();
     double maxDisplacementSquared = 0.0;
     if (!stale) {
         for (std::size_t i = 0; i < particles.size(); ++i) {
@@ -137,14 +138,15 @@ void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const Wa
         for (std::size_t i = 0; i < particles.size(); ++i) {
             if (walls[w].distance(particles.position[i]) < particles.radius[i] + skin_) {
                 list.particle.push_back(static_cast<std::uint32_t>(i));
-                list.spring.push_back(merger.take(static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(i)));
+                list.spring.push_back(
+                    merger.take(static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(i)));
             }
         }
     }
 }
 
-void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
-                                       const Vec3& gravity, double timeStep) {
+void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls,
+                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep) {
     for (std::size_t i = 0; i < particles.size(); ++i) {
         particles.force[i] = particles.mass[i] * gravity;
         particles.torque[i].setZero();
@@ -206,10 +208,10 @@ void InteractionHandler::computePairForces(ParticleHandler& particles, const Spe
                 const double normalVelocity = relativeVelocity.dot(normal);
                 const double normalForce = stiffness * overlap - damping * normalVelocity;
                 const Vec3 tangentialVelocity = relativeVelocity - normalVelocity * normal;
-                const Vec3 tangential =
-                    tangentialForce(pairs_.spring[e], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
-                                    law.tangentialDampingRatio() * damping,
-                                    law.slidingFriction() * std::abs(normalForce), timeStep);
+                const Vec3 tangential = tangentialForce(
+                    pairs_.spring[e], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
+                    law.tangentialDampingRatio() * damping, law.slidingFriction() * std::abs(normalForce),
+                    timeStep);
                 const Vec3 total = normalForce * normal + tangential;
                 f[i] += total;
                 f[j] -= total;
@@ -260,10 +262,10 @@ void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandl
                 const double normalVelocity = relativeVelocity.dot(normal);
                 const double normalForce = stiffness * overlap - damping * normalVelocity;
                 const Vec3 tangentialVelocity = relativeVelocity - normalVelocity * normal;
-                const Vec3 tangential =
-                    tangentialForce(list.spring[k], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
-                                    law.tangentialDampingRatio() * damping,
-                                    law.slidingFriction() * std::abs(normalForce), timeStep);
+                const Vec3 tangential = tangentialForce(
+                    list.spring[k], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
+                    law.tangentialDampingRatio() * damping, law.slidingFriction() * std::abs(normalForce),
+                    timeStep);
                 total = normalForce * normal + tangential;
                 particles.torque[i] -= arm * normal.cross(tangential);
             } else {
@@ -291,21 +293,22 @@ ContactStatistics InteractionHandler::statistics(const ParticleHandler& particle
         stats.maxOverlap = std::max(stats.maxOverlap, overlap);
         stats.maxRelativeOverlap = std::max(stats.maxRelativeOverlap, overlap / diameter);
         relativeOverlapSum += overlap / diameter;
-        stats.elasticEnergy += 0.5 * stiffness * overlap * overlap + 0.5 * tangentialStiffness * spring.squaredNorm();
+        stats.elasticEnergy +=
+            0.5 * stiffness * overlap * overlap + 0.5 * tangentialStiffness * spring.squaredNorm();
     };
     for (std::size_t i = 0; i < particles.size(); ++i) {
         for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
             const std::uint32_t j = pairs_.partner[e];
-            const double overlap =
-                particles.radius[i] + particles.radius[j] - (particles.position[i] - particles.position[j]).norm();
+            const double overlap = particles.radius[i] + particles.radius[j] -
+                                   (particles.position[i] - particles.position[j]).norm();
             if (overlap <= 0.0) {
                 continue;
             }
             const auto& law = species.pairLaw(particles.species[i], particles.species[j]);
             const double reducedMass = 1.0 / (particles.inverseMass[i] + particles.inverseMass[j]);
             ++stats.particleContacts;
-            record(overlap, 2.0 * std::min(particles.radius[i], particles.radius[j]), law.normalStiffness(reducedMass),
-                   law.tangentialStiffness(reducedMass), pairs_.spring[e]);
+            record(overlap, 2.0 * std::min(particles.radius[i], particles.radius[j]),
+                   law.normalStiffness(reducedMass), law.tangentialStiffness(reducedMass), pairs_.spring[e]);
         }
     }
     for (std::size_t w = 0; w < walls.size() && w < wallLists_.size(); ++w) {
@@ -372,7 +375,8 @@ std::vector<StoredSpring> InteractionHandler::wallSprings() const {
     for (std::size_t w = 0; w < wallLists_.size(); ++w) {
         for (std::size_t k = 0; k < wallLists_[w].particle.size(); ++k) {
             if (!wallLists_[w].spring[k].isZero(0.0)) {
-                springs.push_back({static_cast<std::uint32_t>(w), wallLists_[w].particle[k], wallLists_[w].spring[k]});
+                springs.push_back(
+                    {static_cast<std::uint32_t>(w), wallLists_[w].particle[k], wallLists_[w].spring[k]});
             }
         }
     }

@@ -19,8 +19,8 @@ namespace janssen {
 /// One contact as seen by analysis code (coarse-graining, statistics): the force on `first`
 /// (the particle, for wall contacts), where it acts, and the branch data.
 struct ContactView {
-    std::uint32_t first = 0;       ///< particle i
-    std::uint32_t second = 0;      ///< particle j, or the wall index when isWallContact
+    std::uint32_t first = 0;  ///< particle i
+    std::uint32_t second = 0; ///< particle j, or the wall index when isWallContact
     bool isWallContact = false;
     Vec3 normal = Vec3::Zero();       ///< unit vector from j (or the wall) towards i
     Vec3 contactPoint = Vec3::Zero(); ///< middle of the overlap
@@ -32,10 +32,10 @@ struct ContactView {
 struct ContactStatistics {
     std::size_t particleContacts = 0;
     std::size_t wallContacts = 0;
-    double maxOverlap = 0.0;               ///< [m]
-    double maxRelativeOverlap = 0.0;       ///< overlap / diameter of the smaller partner
-    double meanRelativeOverlap = 0.0;      ///< over all contacts
-    double elasticEnergy = 0.0;            ///< [J], normal and tangential springs
+    double maxOverlap = 0.0;          ///< [m]
+    double maxRelativeOverlap = 0.0;  ///< overlap / diameter of the smaller partner
+    double meanRelativeOverlap = 0.0; ///< over all contacts
+    double elasticEnergy = 0.0;       ///< [J], normal and tangential springs
 };
 
 class InteractionHandler {
@@ -65,8 +65,8 @@ public:
     /// force the last computeForces applied (recomputed from the stored springs, which are not
     /// changed). Velocity-dependent parts use the current velocities.
     template <class Visitor>
-    void forEachContact(const ParticleHandler& particles, const WallHandler& walls, const SpeciesHandler& species,
-                        Visitor&& visit) const;
+    void forEachContact(const ParticleHandler& particles, const WallHandler& walls,
+                        const SpeciesHandler& species, Visitor&& visit) const;
 
     /// The tangential spring between particles i and j (zero if they do not touch).
     Vec3 pairSpring(std::uint32_t i, std::uint32_t j) const;
@@ -135,15 +135,17 @@ void InteractionHandler::forEachContact(const ParticleHandler& particles, const 
             const double armJ = particles.radius[j] - 0.5 * overlap;
             view.contactPoint = particles.position[i] - armI * view.normal;
             const Vec3 relative = particles.velocity[i] - particles.velocity[j] -
-                                  (armI * particles.angularVelocity[i] + armJ * particles.angularVelocity[j]).cross(view.normal);
+                                  (armI * particles.angularVelocity[i] + armJ * particles.angularVelocity[j])
+                                      .cross(view.normal);
             const double normalVelocity = relative.dot(view.normal);
             const double normalForce = k * overlap - gamma * normalVelocity;
             view.force = normalForce * view.normal;
             if (friction && law.hasFriction()) {
                 Vec3 spring = pairs_.spring[e];
-                view.force += tangentialForce(spring, view.normal, relative - normalVelocity * view.normal,
-                                              law.tangentialStiffnessRatio() * k, law.tangentialDampingRatio() * gamma,
-                                              law.slidingFriction() * std::abs(normalForce), 0.0);
+                view.force +=
+                    tangentialForce(spring, view.normal, relative - normalVelocity * view.normal,
+                                    law.tangentialStiffnessRatio() * k, law.tangentialDampingRatio() * gamma,
+                                    law.slidingFriction() * std::abs(normalForce), 0.0);
             }
             visit(static_cast<const ContactView&>(view));
         }
@@ -167,15 +169,16 @@ void InteractionHandler::forEachContact(const ParticleHandler& particles, const 
             view.normal = normal;
             view.overlap = overlap;
             view.contactPoint = particles.position[i] - arm * normal;
-            const Vec3 relative = particles.velocity[i] - walls[w].velocity() - arm * particles.angularVelocity[i].cross(normal);
+            const Vec3 relative = particles.velocity[i] - walls[w].velocity() -
+                                  arm * particles.angularVelocity[i].cross(normal);
             const double normalVelocity = relative.dot(normal);
             const double normalForce = k * overlap - gamma * normalVelocity;
             view.force = normalForce * normal;
             if (friction && law.hasFriction()) {
                 Vec3 spring = list.spring[c];
-                view.force += tangentialForce(spring, normal, relative - normalVelocity * normal,
-                                              law.tangentialStiffnessRatio() * k, law.tangentialDampingRatio() * gamma,
-                                              law.slidingFriction() * std::abs(normalForce), 0.0);
+                view.force += tangentialForce(
+                    spring, normal, relative - normalVelocity * normal, law.tangentialStiffnessRatio() * k,
+                    law.tangentialDampingRatio() * gamma, law.slidingFriction() * std::abs(normalForce), 0.0);
             }
             visit(static_cast<const ContactView&>(view));
         }

@@ -11,6 +11,8 @@ namespace janssen {
 using Vec3 = Eigen::Vector3d;
 
 /// Squared length, spelled out because it is the most common test in contact detection.
-inline double squaredNorm(const Vec3& v) { return v.squaredNorm(); }
+inline double squaredNorm(const Vec3& v) {
+    return v.squaredNorm();
+}
 
 } // namespace janssen

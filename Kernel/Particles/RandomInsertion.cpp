@@ -47,7 +47,8 @@ private:
         double radius;
     };
     std::array<long, 3> cell(const Vec3& x) const {
-        return {static_cast<long>(std::floor(x[0] / cellSize_)), static_cast<long>(std::floor(x[1] / cellSize_)),
+        return {static_cast<long>(std::floor(x[0] / cellSize_)),
+                static_cast<long>(std::floor(x[1] / cellSize_)),
                 static_cast<long>(std::floor(x[2] / cellSize_))};
     }
     static std::uint64_t pack(long x, long y, long z) {
@@ -87,14 +88,16 @@ void insertRandomSpheres(ParticleHandler& particles, const AxisAlignedBox& regio
 
     std::vector<double> radii(settings.count);
     for (double& r : radii) {
-        r = 0.5 * settings.meanDiameter * random.uniform(1.0 - settings.polydispersity, 1.0 + settings.polydispersity);
+        r = 0.5 * settings.meanDiameter *
+            random.uniform(1.0 - settings.polydispersity, 1.0 + settings.polydispersity);
     }
     for (std::size_t n = 0; n < settings.count; ++n) {
         const double r = radii[n];
         const AxisAlignedBox centres = region.shrunk(r);
         bool placed = false;
         for (std::size_t attempt = 0; attempt < settings.maxAttemptsPerParticle && !placed; ++attempt) {
-            const Vec3 x(random.uniform(centres.min[0], centres.max[0]), random.uniform(centres.min[1], centres.max[1]),
+            const Vec3 x(random.uniform(centres.min[0], centres.max[0]),
+                         random.uniform(centres.min[1], centres.max[1]),
                          random.uniform(centres.min[2], centres.max[2]));
             if (!grid.overlaps(x, r)) {
                 grid.add(x, r);
@@ -105,7 +108,8 @@ void insertRandomSpheres(ParticleHandler& particles, const AxisAlignedBox& regio
         if (!placed) {
             std::ostringstream message;
             message << "insertion: only " << n << " of " << settings.count
-                    << " particles fit without overlap in the region (after " << settings.maxAttemptsPerParticle
+                    << " particles fit without overlap in the region (after "
+                    << settings.maxAttemptsPerParticle
                     << " attempts for the next one); enlarge the region or insert fewer";
             throw std::runtime_error(message.str());
         }

@@ -13,8 +13,8 @@ struct RandomInsertionSettings {
     double meanDiameter = 5e-3;   ///< [m]
     double polydispersity = 0.05; ///< diameters uniform in meanDiameter (1 -+ polydispersity), in [0, 1)
     SpeciesIndex species = 0;
-    double density = 2500.0;                 ///< [kg/m^3]
-    Vec3 initialVelocity = Vec3::Zero();     ///< [m/s]
+    double density = 2500.0;                   ///< [kg/m^3]
+    Vec3 initialVelocity = Vec3::Zero();       ///< [m/s]
     std::size_t maxAttemptsPerParticle = 2000; ///< random trial positions before giving up
 };
 

@@ -30,9 +30,9 @@ enum class StiffnessMode {
 struct LinearViscoelasticFrictionLaw {
     /// Inputs, in SI units.
     struct Parameters {
-        double contactTime = 1e-4;    ///< tc [s], > 0
-        double restitution = 0.8;     ///< e, in (0, 1]
-        double slidingFriction = 0.5; ///< Coulomb coefficient mu, >= 0
+        double contactTime = 1e-4;                   ///< tc [s], > 0
+        double restitution = 0.8;                    ///< e, in (0, 1]
+        double slidingFriction = 0.5;                ///< Coulomb coefficient mu, >= 0
         double tangentialStiffnessRatio = 2.0 / 7.0; ///< kt / kn (paper: 2/7)
         double tangentialDampingRatio = 1.0;         ///< gamma_t / gamma_n (paper: 1)
         StiffnessMode stiffnessMode = StiffnessMode::ConstantContactTime;

@@ -11,7 +11,7 @@ namespace janssen {
 
 struct LinearViscoelasticFrictionSpecies {
     std::string name;
-    double density = 2500.0; ///< [kg/m^3]; > 0 for species that particles use
+    double density = 2500.0;                   ///< [kg/m^3]; > 0 for species that particles use
     LinearViscoelasticFrictionLaw selfContact; ///< the law between two grains of this species
 };
 

@@ -16,7 +16,8 @@ LinearViscoelasticFrictionLaw SpeciesHandler::mixedLaw(const LinearViscoelasticF
     mixed.tangentialStiffnessRatio = 0.5 * (pa.tangentialStiffnessRatio + pb.tangentialStiffnessRatio);
     mixed.tangentialDampingRatio = 0.5 * (pa.tangentialDampingRatio + pb.tangentialDampingRatio);
     if (pa.stiffnessMode == StiffnessMode::ConstantStiffness) {
-        const double mb = pb.stiffnessMode == StiffnessMode::ConstantStiffness ? pb.referenceMass : pa.referenceMass;
+        const double mb =
+            pb.stiffnessMode == StiffnessMode::ConstantStiffness ? pb.referenceMass : pa.referenceMass;
         mixed.referenceMass = 0.5 * (pa.referenceMass + mb);
     }
     return LinearViscoelasticFrictionLaw(mixed);

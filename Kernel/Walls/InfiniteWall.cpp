@@ -4,7 +4,8 @@
 
 namespace janssen {
 
-InfiniteWall::InfiniteWall(std::string name, SpeciesIndex species, const Vec3& outwardNormal, const Vec3& origin)
+InfiniteWall::InfiniteWall(std::string name, SpeciesIndex species, const Vec3& outwardNormal,
+                           const Vec3& origin)
     : BaseWall(std::move(name), species), origin_(origin) {
     const double length = outwardNormal.norm();
     if (!(length > 0.0) || !outwardNormal.allFinite() || !origin.allFinite()) {
