@@ -1,2 +1,3 @@
 add_executable(PouredColumn Demo/PouredColumn.cpp)
 target_link_libraries(PouredColumn PRIVATE JanssenKernel janssen_options)
+add_subdirectory(Janssen)
