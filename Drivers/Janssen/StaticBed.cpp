@@ -1,21 +1,9 @@
 /// \file StaticBed.cpp
-/// The paper's "equivalent static systems": N particles poured into a box of fixed width W and
-/// depth D and left to settle. Its result is F_base for that W (printed, and the last CSV rows).
-///
-///     StaticBed --config Drivers/Janssen/configs/fast.ini --set box.width=0.05 --output runs/static-0.05
+/// The StaticBedJanssen program: see StaticBedJanssen.h.
 
-#include "JanssenBed.h"
-
-using namespace janssen;
-
-class StaticBedJanssen : public JanssenBed {
-    void declareConfig(ConfigSchema& schema) override {
-        JanssenBed::declareConfig(schema);
-        schema.setDefault("output.name", std::string("StaticBed"));
-    }
-};
+#include "StaticBedJanssen.h"
 
 int main(int argc, char** argv) {
-    StaticBedJanssen run;
+    janssen::StaticBedJanssen run;
     return run.solve(argc, argv);
 }

@@ -1,0 +1,43 @@
+#pragma once
+/// \file MovingWallJanssen.h
+/// The paper's main experiment (Sec. III A, Figs. 2-4): from a settled bed, the x = W wall moves
+/// outward at a constant velocity v_w until the width reaches wall.end_width; F_base(W) is the
+/// result (the F_base and W columns of the CSV).
+///
+///     MovingWall --config Drivers/Janssen/configs/fast.ini --set wall.velocity=0.05 --output runs/v0.05
+
+#include "JanssenBed.h"
+
+#include <cstdio>
+
+namespace janssen {
+
+class MovingWallJanssen : public JanssenBed {
+public:
+    void declareConfig(ConfigSchema& schema) override {
+        JanssenBed::declareConfig(schema);
+        schema.setDefault("output.name", std::string("MovingWall"));
+        schema.addDouble("wall.velocity", 0.1, "m/s",
+                         "outward velocity v_w of the x = W wall (paper: 5e-4 .. 0.5)", Range::positive());
+        schema.addDouble("wall.end_width", 0.125, "m", "the stroke ends when W reaches this (paper: ~0.25)",
+                         Range::positive());
+    }
+
+protected:
+    bool startStroke() override {
+        const double velocity = config().get<double>("wall.velocity");
+        std::printf("stroke: the x = W wall moves from W = %.4g m at %.4g m/s to W = %.4g m\n", width(),
+                    velocity, config().get<double>("wall.end_width"));
+        movingWall().setConstantVelocity(Vec3(velocity, 0, 0), time());
+        return true;
+    }
+
+    bool strokeStep() override { return width() < config().get<double>("wall.end_width"); }
+
+    void strokeFinished() override {
+        movingWall().setFixed();
+        printForceBalance("end of stroke");
+    }
+};
+
+} // namespace janssen
