@@ -1,4 +1,9 @@
-# Regression tests against stored reference data are added here with the drivers they check.
+# Tests of the Janssen drivers: physical checks on small beds and a regression test against stored
+# reference data (see data/README.md for how to regenerate it).
+add_executable(janssen-tests JanssenDriverTest.cpp)
+target_link_libraries(janssen-tests PRIVATE JanssenBed janssen_options GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(janssen-tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Formatting is part of the standard: every C++ file must match the project's .clang-format.
 find_program(CLANG_FORMAT clang-format)

@@ -1,0 +1,114 @@
+// Physical checks of the Janssen drivers on small, fast beds (paper's box and grains, soft
+// contacts): where the weight goes in a settled bed, and what the moving and free walls do.
+
+#include "FreeWallJanssen.h"
+#include "JanssenTestSupport.h"
+#include "MovingWallJanssen.h"
+#include "StaticBedJanssen.h"
+
+#include <numeric>
+
+using namespace janssen;
+using namespace janssen::testing;
+
+namespace {
+
+/// One bed of 600 grains, poured once and shared by the dynamic tests through its bed file.
+class JanssenDriver : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        directory_ = freshDirectory("shared-bed");
+        StaticBedJanssen bed;
+        ASSERT_EQ(runDriver(bed, directory_, fastSettings(600)), 0);
+        bedFile_ = (directory_ / "StaticBed_bed.restart").string();
+        settledBaseRatio_ = bed.baseForce() / bed.weight();
+        settledBalance_ = (bed.baseForce() + bed.sideWallVerticalForce() - bed.weight()) / bed.weight();
+    }
+    static std::vector<std::string> fromBed(std::vector<std::string> extra) {
+        auto settings = fastSettings(600);
+        settings.push_back("fill.bed_file=" + bedFile_);
+        settings.insert(settings.end(), extra.begin(), extra.end());
+        return settings;
+    }
+    static inline std::filesystem::path directory_;
+    static inline std::string bedFile_;
+    static inline double settledBaseRatio_ = 0.0;
+    static inline double settledBalance_ = 0.0;
+};
+
+double mean(const std::vector<double>& values, std::size_t begin, std::size_t end) {
+    return std::accumulate(values.begin() + static_cast<std::ptrdiff_t>(begin),
+                           values.begin() + static_cast<std::ptrdiff_t>(end), 0.0) /
+           static_cast<double>(end - begin);
+}
+
+} // namespace
+
+TEST(JanssenStaticBed, FrictionlessWallsPutTheWholeWeightOnTheBase) {
+    // With mu_w = 0 the side walls can hold no weight: F_base = M g within 1 % once at rest.
+    StaticBedJanssen bed;
+    auto settings = fastSettings(300);
+    settings.push_back("species.wall_friction=0");
+    ASSERT_EQ(runDriver(bed, freshDirectory("frictionless"), settings), 0);
+    EXPECT_NEAR(bed.baseForce() / bed.weight(), 1.0, 0.01);
+}
+
+TEST_F(JanssenDriver, FrictionalWallsCarryPartOfTheWeightAndTheForcesBalance) {
+    // mu_w = 0.5 in the paper's box, bed ~4 box widths tall: the walls hold a clear share of the
+    // weight (the base carries less than 90 %), and F_base + side-wall friction = M g within 1 %.
+    EXPECT_LT(settledBaseRatio_, 0.9);
+    EXPECT_GT(settledBaseRatio_, 0.2);
+    EXPECT_LT(std::abs(settledBalance_), 0.01);
+}
+
+TEST_F(JanssenDriver, MovingWallMovesAtExactlyTheSetVelocityAndTheBaseLoadRises) {
+    MovingWallJanssen run;
+    const auto directory = freshDirectory("moving");
+    ASSERT_EQ(runDriver(run, directory, fromBed({"wall.velocity=0.1", "wall.end_width=0.075"})), 0);
+    const auto csv = readCsv(directory / "MovingWall.csv");
+    const auto& time = csv.at("time");
+    const auto& width = csv.at("W");
+    const auto& base = csv.at("F_base_over_weight");
+    ASSERT_GT(time.size(), 20u);
+    // W is linear in time, so its interval average is its value at the interval's mean time: every
+    // full row lies on W0 + v (t - t0) to round-off (1e-9 m), t0 the start of the stroke.
+    ASSERT_TRUE(run.settledTime().has_value());
+    const double start = *run.settledTime();
+    for (std::size_t k = 0; k + 1 < time.size(); ++k) {
+        EXPECT_NEAR(width[k], 0.025 + 0.1 * (time[k] - start), 1e-9) << "row " << k;
+    }
+    EXPECT_NEAR(run.width(), 0.075, 0.1 * 2e-5 + 1e-12); // stops within one step of the end width
+    // The bed spreads and gets lower, so the walls hold less: F_base / M g over the last fifth of
+    // the stroke exceeds that over the first fifth.
+    const std::size_t fifth = time.size() / 5;
+    EXPECT_GT(mean(base, time.size() - fifth, time.size()), mean(base, 0, fifth) + 0.05);
+}
+
+TEST_F(JanssenDriver, HeavyFreeWallStaysLightFreeWallMovesThenStops) {
+    // This poured bed pushes on the wall with about 2.3 M_p g (measured), so a wall ten times heavier
+    // than the bed is held by its base friction (0.5 x 10 M_p g): it never moves.
+    FreeWallJanssen heavy;
+    ASSERT_EQ(runDriver(heavy, freshDirectory("free-heavy"), fromBed({"free_wall.mass_ratio=10"})), 0);
+    EXPECT_EQ(heavy.width(), 0.025);
+    // One sixteenth of the bed's mass: pushed out by more than a diameter, then at rest.
+    FreeWallJanssen light;
+    ASSERT_EQ(runDriver(light, freshDirectory("free-light"), fromBed({"free_wall.mass_ratio=0.0625"})), 0);
+    EXPECT_GT(light.width(), 0.025 + 5e-3);
+    EXPECT_LT(light.width(), 0.25);
+    EXPECT_EQ(light.freeWall().normalSpeed(), 0.0);
+}
+
+TEST(JanssenStaticBed, BadConfigIsRefusedWithExitCodeTwo) {
+    StaticBedJanssen bed;
+    auto settings = fastSettings(300);
+    settings.push_back("species.restitution=1.5");
+    EXPECT_EQ(runDriver(bed, freshDirectory("bad-config"), settings), 2);
+}
+
+TEST(JanssenStaticBed, ParticlesThatCannotFitAreAnError) {
+    // A box 4 mm wide cannot hold 5 mm grains: the run refuses to start (non-zero exit, no crash).
+    StaticBedJanssen bed;
+    auto settings = fastSettings(300);
+    settings.push_back("box.width=0.004");
+    EXPECT_NE(runDriver(bed, freshDirectory("overfull"), settings), 0);
+}
