@@ -1,7 +1,11 @@
 # Tests of the Janssen drivers: physical checks on small beds and a regression test against stored
 # reference data (see data/README.md for how to regenerate it).
-add_executable(janssen-tests JanssenDriverTest.cpp)
+add_executable(janssen-tests JanssenDriverTest.cpp JanssenRegressionTest.cpp)
 target_link_libraries(janssen-tests PRIVATE JanssenBed janssen_options GTest::gtest GTest::gtest_main)
+target_compile_definitions(janssen-tests PRIVATE JANSSEN_REGRESSION_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(JANSSEN_NATIVE)
+    target_compile_definitions(janssen-tests PRIVATE JANSSEN_NATIVE_BUILD)
+endif()
 include(GoogleTest)
 gtest_discover_tests(janssen-tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
