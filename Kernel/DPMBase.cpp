@@ -1,5 +1,7 @@
 #include "DPMBase.h"
 
+#include "IO/RunObserver.h"
+#include "IO/StandardConfig.h"
 #include "IO/StateDump.h"
 #include "Integration/VelocityVerlet.h"
 #include "Interactions/NumericalInstability.h"
@@ -57,7 +59,27 @@ double DPMBase::smallestContactTime() const {
     return smallest;
 }
 
+void DPMBase::declareConfig(ConfigSchema& schema) {
+    declareStandardKeys(schema);
+}
+
+const Config& DPMBase::config() const {
+    if (!config_) {
+        throw std::logic_error("config() was read before initialize() or solve() resolved the config");
+    }
+    return *config_;
+}
+
+Config DPMBase::defaultConfig() {
+    ConfigSchema schema;
+    declareConfig(schema);
+    return Config(std::move(schema));
+}
+
 void DPMBase::initialize() {
+    if (!config_) {
+        config_ = defaultConfig();
+    }
     if (!initialized_) {
         setupInitialConditions();
     }
@@ -79,13 +101,14 @@ void DPMBase::initialize() {
     } else if (std::isfinite(contactTime)) {
         timeStep_ = timeStepFraction_ * contactTime;
     } else {
-        throw std::invalid_argument("time step: no contact time to derive it from (no particles?); set it directly");
+        throw std::invalid_argument(
+            "time step: no contact time to derive it from (no particles?); set it directly");
     }
     if (std::isfinite(contactTime)) {
         const double ratio = timeStep_ / contactTime;
         std::ostringstream detail;
-        detail << "time step dt = " << timeStep_ << " s is tc/" << 1.0 / ratio << " (smallest contact time tc = "
-               << contactTime << " s)";
+        detail << "time step dt = " << timeStep_ << " s is tc/" << 1.0 / ratio
+               << " (smallest contact time tc = " << contactTime << " s)";
         if (ratio > 0.2 + 1e-12) {
             throw std::invalid_argument(detail.str() + "; allowed: dt <= tc/5");
         }
@@ -103,6 +126,16 @@ void DPMBase::refreshForces() {
     interactions_.invalidate();
     interactions_.rebuildIfNeeded(particles_, walls_);
     interactions_.computeForces(particles_, walls_, species_, gravity_, 0.0);
+}
+
+void DPMBase::resumeWithoutForceEvaluation(double timeStep) {
+    if (!(timeStep > 0.0) || !std::isfinite(timeStep)) {
+        throw std::invalid_argument("resume: time step " + std::to_string(timeStep) + " s is not positive");
+    }
+    timeStep_ = timeStep;
+    rotation_ = species_.anyFriction();
+    interactions_.rebuild(particles_, walls_);
+    initialized_ = true;
 }
 
 void DPMBase::kick(double halfTimeStep) {
@@ -144,17 +177,23 @@ void DPMBase::checkStability() {
         std::ostringstream message;
         message << "runaway overlap: the largest overlap is " << stats.maxRelativeOverlap
                 << " of a particle diameter (limit " << maxRelativeOverlap_ << ") at t = " << time_
-                << " s; the time step is too large for the contact stiffness, or the contacts too soft for the load";
+                << " s; the time step is too large for the contact stiffness, or the contacts too soft for "
+                   "the load";
         throw NumericalInstability(message.str());
     }
     if (!overlapWarned_ && stats.maxRelativeOverlap > overlapWarning_) {
-        std::cerr << "warning: the largest overlap is " << stats.maxRelativeOverlap << " of a particle diameter (above "
-                  << overlapWarning_ << ") at t = " << time_ << " s: contacts are very soft for this load\n";
+        std::cerr << "warning: the largest overlap is " << stats.maxRelativeOverlap
+                  << " of a particle diameter (above " << overlapWarning_ << ") at t = " << time_
+                  << " s: contacts are very soft for this load\n";
         overlapWarned_ = true;
     }
 }
 
 int DPMBase::solve() {
+    return runTimeLoop(nullptr);
+}
+
+int DPMBase::runTimeLoop(RunObserver* observer) {
     try {
         if (!initialized_) {
             initialize();
@@ -162,13 +201,26 @@ int DPMBase::solve() {
         const std::uint64_t outputEvery =
             outputInterval_ > 0.0 ? std::max<std::uint64_t>(1, std::llround(outputInterval_ / timeStep_)) : 0;
         writeOutput();
+        if (observer) {
+            observer->started(*this);
+        }
         // Stop within half a step of timeMax, so round-off in the sum of steps does not add a step.
         while (time_ < timeMax_ - 0.5 * timeStep_ && continueSolve()) {
             timeStep();
             if (outputEvery > 0 && step_ % outputEvery == 0) {
                 writeOutput();
             }
+            if (observer) {
+                observer->stepped(*this);
+                if (observer->stopRequested()) {
+                    break;
+                }
+            }
         }
+        if (observer) {
+            observer->finished(*this); // before the driver's summary, which may print
+        }
+        actionsAfterSolve();
         return 0;
     } catch (const NumericalInstability& error) {
         std::cerr << "error: numerical blow-up: " << error.what() << "\n";
@@ -181,7 +233,9 @@ int DPMBase::solve() {
     }
 }
 
-std::string DPMBase::stateDumpPath() const { return outputDirectory_ + "/" + name_ + "_blowup.csv"; }
+std::string DPMBase::stateDumpPath() const {
+    return outputDirectory_ + "/" + name_ + "_blowup.csv";
+}
 
 std::string DPMBase::dumpState(const std::string& reason) {
     const std::string path = stateDumpPath();

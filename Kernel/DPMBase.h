@@ -11,17 +11,38 @@
 ///
 /// Time integration is velocity Verlet for translation and rotation (kick, drift, forces, kick).
 /// The time step is set directly or as a fraction of the smallest contact time of the scene.
+///
+/// A driver's main() is `Drop run; return run.solve(argc, argv);`: the command line, config files
+/// and output files are handled in Kernel/IO (see IO/CommandLine.h and Documentation/Output.md).
+/// A driver declares the config keys it reads in declareConfig and reads them with config():
+///
+///     void declareConfig(ConfigSchema& schema) override {
+///         DPMBase::declareConfig(schema);
+///         schema.addDouble("column.width", 0.025, "m", "box width", Range::positive());
+///     }
+///     void setupInitialConditions() override {
+///         const double width = config().get<double>("column.width");
+///         ... species, walls, particles ...
+///         setDomain({Vec3(0, 0, 0), Vec3(width, width, 0.3)}); // where VTK draws the walls
+///         csv().addColumn("bed_height", "m", [this] { return bedHeight(); }); // a column of <name>.csv
+///     }
 
+#include "IO/Config.h"
+#include "IO/CsvColumns.h"
 #include "Interactions/InteractionHandler.h"
+#include "Math/AxisAlignedBox.h"
 #include "Math/RandomGenerator.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/WallHandler.h"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace janssen {
+
+class RunObserver;
 
 class DPMBase {
 public:
@@ -34,6 +55,33 @@ public:
     /// returns false. Returns 0 on success and 3 after a numerical blow-up, which it reports on
     /// stderr together with the file it dumped the state to.
     int solve();
+
+    /// Runs as a program: parses the command line (--config, --set, --output, --restart, --help),
+    /// resolves the config, applies the standard keys, runs with CSV/VTK/restart output and a
+    /// progress line, and returns the exit code: 0 success, 1 runtime error, 2 bad input (command
+    /// line, config, restart file; every problem one line on stderr), 3 numerical blow-up, 128 +
+    /// signal number after SIGINT/SIGTERM. Defined in IO/SolveFromCommandLine.cpp.
+    int solve(int argc, char** argv);
+
+    /// Declares the config keys the simulation reads. Drivers add their own and call the base,
+    /// which declares the standard [time], [output] and [random] keys (IO/StandardConfig.h).
+    virtual void declareConfig(ConfigSchema& schema);
+    /// The resolved config, available from setupInitialConditions on. Without solve(argc, argv) or
+    /// setConfig, initialize() fills it with the defaults (and then applies no standard key: the
+    /// setters stay in charge).
+    const Config& config() const;
+    /// Replaces the config (e.g. in tests); applyStandardKeys (IO/StandardConfig.h) applies its keys.
+    void setConfig(Config config) { config_ = std::move(config); }
+    /// A config with every declared key at its default.
+    Config defaultConfig();
+
+    /// The columns a driver adds to the CSV time series, besides the standard ones.
+    CsvColumns& csv() { return csvColumns_; }
+    const CsvColumns& csv() const { return csvColumns_; }
+    /// The region the scene lives in; VTK output draws the walls as polygons clipped to it. Unset,
+    /// the particles' bounding box padded by one largest diameter is used.
+    void setDomain(const AxisAlignedBox& domain) { domain_ = domain; }
+    const std::optional<AxisAlignedBox>& domain() const { return domain_; }
 
     /// Calls setupInitialConditions (once), checks the scene, chooses the time step, builds the
     /// contact lists and computes the initial forces. Throws std::invalid_argument on a bad scene.
@@ -50,6 +98,8 @@ public:
     virtual void writeOutput() {}
     /// Return false to end the run early (e.g. once a bed has settled).
     virtual bool continueSolve() const { return true; }
+    /// Called once after the last step (also when a signal stopped the run), e.g. for a summary.
+    virtual void actionsAfterSolve() {}
     /// Writes the state after a blow-up; returns the file it wrote. The default writes a CSV of the
     /// particles to stateDumpPath().
     virtual std::string dumpState(const std::string& reason);
@@ -100,22 +150,36 @@ public:
     RandomGenerator& random() { return random_; }
     const RandomGenerator& random() const { return random_; }
 
-    ContactStatistics contactStatistics() const { return interactions_.statistics(particles_, walls_, species_); }
+    ContactStatistics contactStatistics() const {
+        return interactions_.statistics(particles_, walls_, species_);
+    }
     /// Kinetic plus elastic energy plus potential energy in gravity (zero at the origin).
     double totalEnergy() const;
 
     /// After particles or walls were added or moved by hand: recompute lists and forces.
     void refreshForces();
 
+    // ---- Restart files (see IO/RestartFile.h) ----
+    /// Marks the simulation initialised with this time step (setupInitialConditions is not called
+    /// again) and rebuilds the contact lists, taking in any springs given to restoreSprings, but
+    /// computes no forces: the restored particles and walls already hold the forces of the step they
+    /// were saved at, and a force evaluation would advance the restored springs a second time.
+    void resumeWithoutForceEvaluation(double timeStep);
+
 protected:
     /// The path a blow-up dump goes to: <outputDirectory>/<name>_blowup.csv.
     std::string stateDumpPath() const;
 
 private:
+    /// The time loop of both solve()s; `observer` (may be null) sees every step.
+    int runTimeLoop(RunObserver* observer);
     void checkStability();
     void kick(double halfTimeStep);
     void drift();
 
+    std::optional<Config> config_;
+    CsvColumns csvColumns_;
+    std::optional<AxisAlignedBox> domain_;
     std::string name_ = "simulation";
     std::string outputDirectory_ = ".";
     SpeciesHandler species_;

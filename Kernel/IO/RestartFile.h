@@ -2,8 +2,8 @@
 /// \file RestartFile.h
 /// Restart files: the complete state of a simulation (time and step, every particle, every wall's
 /// motion state, every contact's tangential spring, the random generator state and the resolved
-/// config), in a versioned binary format with a checksum. Continuing from one gives the same
-/// trajectory, bit for bit, as never having stopped.
+/// config), in a versioned binary format with a checksum (Documentation/Output.md describes it).
+/// Continuing from one gives the same trajectory, bit for bit, as never having stopped.
 
 #include "Interactions/ContactLists.h"
 #include "Particles/ParticleHandler.h"
@@ -27,21 +27,25 @@ public:
 /// from the config), only where it is and how fast it moves, plus any extra state a wall type has.
 struct WallState {
     std::string name;
+    Vec3 normal = Vec3::Zero(); ///< not restored (the driver fixes it); lets tools draw the wall
     Vec3 origin = Vec3::Zero();
     Vec3 velocity = Vec3::Zero();
-    std::vector<double> extra; ///< wall-type specific (e.g. a free wall's mass, friction state)
+    Vec3 force = Vec3::Zero();  ///< from the last force evaluation, as BaseWall::force()
+    Vec3 torque = Vec3::Zero(); ///< from the last force evaluation, as BaseWall::torque()
+    std::vector<double> extra;  ///< wall-type specific (e.g. a free wall's mass, friction state)
 };
 
 /// Everything a restart file holds.
 struct RestartData {
+    std::string path; ///< the file it was read from, for messages
     std::uint32_t formatVersion = 0;
     double time = 0.0;
     std::uint64_t step = 0;
     double timeStep = 0.0;
     ParticleHandler particles;
     std::vector<WallState> walls;
-    std::vector<StoredSpring> pairSprings;
-    std::vector<StoredSpring> wallSprings;
+    std::vector<StoredSpring> pairSprings; ///< first < second, both particle indices
+    std::vector<StoredSpring> wallSprings; ///< first indexes `walls` (this file's order), second a particle
     std::string randomState;
     std::string config; ///< the resolved config the run was made with (INI text)
 };
@@ -49,7 +53,8 @@ struct RestartData {
 /// The format version this build writes and reads.
 constexpr std::uint32_t restartFormatVersion = 1;
 
-/// Writes simulation's state to `path` atomically (to a temporary name, then renamed).
+/// Writes simulation's state to `path` atomically (to a temporary name, then renamed). Throws
+/// RestartError if the simulation is not initialised yet or the file cannot be written.
 void writeRestartFile(const std::string& path, const DPMBase& simulation, const std::string& resolvedConfig);
 
 /// Reads a restart file; throws RestartError for a missing, truncated, corrupt (checksum) or
@@ -57,8 +62,11 @@ void writeRestartFile(const std::string& path, const DPMBase& simulation, const 
 RestartData readRestartFile(const std::string& path);
 
 /// Puts a restart state into a simulation whose species and walls are already set up: replaces
-/// the particles, sets each wall's state (matched by name; a missing or extra wall is a
-/// RestartError), restores the springs, the clock and the random generator.
+/// the particles, sets each wall's state (matched by name; a missing or extra wall, or one with
+/// another normal, is a RestartError), restores the springs, the clock and the random generator,
+/// and marks the simulation initialised with the stored forces (none are recomputed), so that
+/// timeStep() continues the run bit for bit. That needs the walls in the order they had when the
+/// file was written (a particle sums its wall forces in wall order); another order gives a warning.
 void applyRestart(const RestartData& data, DPMBase& simulation);
 
 } // namespace janssen

@@ -44,12 +44,13 @@ bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const
     double maxDisplacementSquared = 0.0;
     if (!stale) {
         for (std::size_t i = 0; i < particles.size(); ++i) {
-            maxDisplacementSquared =
-                std::max(maxDisplacementSquared, (particles.position[i] - positionAtBuild_[i]).squaredNorm());
-        }
-        // NaN fails every comparison, so test for "not below" rather than "above".
-        if (!(maxDisplacementSquared < 1e300)) {
-            throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+            const double displacementSquared = (particles.position[i] - positionAtBuild_[i]).squaredNorm();
+            // NaN fails every comparison, so test for "not below" rather than "above", and test each
+            // value: std::max(a, NaN) returns a, so the maximum would drop a NaN.
+            if (!(displacementSquared < 1e300)) {
+                throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+            }
+            maxDisplacementSquared = std::max(maxDisplacementSquared, displacementSquared);
         }
         const double halfSkin = 0.5 * skin_;
         stale = maxDisplacementSquared > halfSkin * halfSkin;

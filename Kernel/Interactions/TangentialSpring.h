@@ -15,9 +15,16 @@ namespace janssen {
 /// - Before use, xi is turned into the current tangent plane (normal n): its normal component is
 ///   removed and its length restored, so a contact that rotates as a whole keeps its stored
 ///   elastic energy instead of losing the part that left the plane.
+/// - The spring then stretches by this step's v_t dt, and the trial force is computed from the
+///   stretched spring (as LAMMPS's gran/hooke/history does).
 /// - If the trial force exceeds the Coulomb limit, the force is scaled back onto the limit and the
 ///   spring is reset to the length that gives exactly that force (the contact slides); otherwise
-///   the spring stretches by v_t dt (the contact sticks).
+///   the trial force acts (the contact sticks).
+/// Stretching before the force, not after it, matters for sliding: a spring reset at one step and
+/// not stretched would give, at the next step, a trial force short of the limit by gamma_t times
+/// the change of v_t whenever the slip slows down, so the contact would stick on every other step
+/// below mu |f_n| (by 7 |ln e| dt/tc for a sphere sliding on a plane: 5 % at e = 0.7, dt = tc/50;
+/// Tests/Unit/TangentialSpringTest.cpp measures it).
 inline Vec3 tangentialForce(Vec3& spring, const Vec3& n, const Vec3& tangentialVelocity, double stiffness,
                             double damping, double coulombLimit, double timeStep) {
     const double lengthSquared = spring.squaredNorm();
@@ -28,13 +35,12 @@ inline Vec3 tangentialForce(Vec3& spring, const Vec3& n, const Vec3& tangentialV
             spring *= std::sqrt(lengthSquared / projectedSquared);
         }
     }
+    spring += tangentialVelocity * timeStep;
     Vec3 force = -stiffness * spring - damping * tangentialVelocity;
     const double forceSquared = force.squaredNorm();
     if (forceSquared > coulombLimit * coulombLimit) {
         force *= coulombLimit / std::sqrt(forceSquared);
         spring = -(force + damping * tangentialVelocity) / stiffness;
-    } else {
-        spring += tangentialVelocity * timeStep;
     }
     return force;
 }

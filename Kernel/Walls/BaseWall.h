@@ -7,7 +7,9 @@
 #include "Math/Vec3.h"
 #include "Species/SpeciesHandler.h"
 
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace janssen {
 
@@ -41,6 +43,18 @@ public:
     /// state from its motion law in drift; a free wall integrates its own equation of motion.
     virtual void kick(double /*halfTimeStep*/) {}
     virtual void drift(double /*newTime*/, double /*timeStep*/) {}
+
+    /// State beyond origin and velocity that a wall type needs to continue a run exactly (e.g. a
+    /// free wall's mass and friction state), as stored in restart files. Plain walls have none.
+    virtual std::vector<double> extraState() const { return {}; }
+    /// Restores what extraState() returned. Throws std::invalid_argument if the values do not fit
+    /// this wall type (here: any values at all, since a plain wall has no extra state).
+    virtual void setExtraState(const std::vector<double>& state) {
+        if (!state.empty()) {
+            throw std::invalid_argument("wall '" + name_ + "' has no extra state, but " +
+                                        std::to_string(state.size()) + " values were given");
+        }
+    }
 
 protected:
     Vec3 velocity_ = Vec3::Zero();

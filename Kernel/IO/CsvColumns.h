@@ -1,0 +1,50 @@
+#pragma once
+/// \file CsvColumns.h
+/// The quantities a driver adds to the CSV time series (<output>/<name>.csv), each a function
+/// read during the run:
+///
+///     csv().addColumn("W", "m", [this] { return width(); });
+///     csv().addColumn("packing_fraction", "", [this] { return packing(); }, Sampling::Spread);
+///
+/// Every row of the CSV is an average over its sample interval. A column read every step costs one
+/// call per step (use it for cheap values: wall forces, driver scalars); a Spread column is read at
+/// a fixed number of evenly spaced steps per interval (use it for O(N) quantities).
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace janssen {
+
+enum class Sampling {
+    EveryStep, ///< averaged over every step of the interval
+    Spread,    ///< averaged over csvSpreadSamplesPerRow evenly spaced steps of the interval
+};
+
+/// How many evenly spaced steps of each CSV interval a Spread column is read at.
+constexpr std::size_t csvSpreadSamplesPerRow = 10;
+
+struct CsvColumn {
+    std::string name; ///< the header; letters, digits and _ . - only, so pandas reads it as is
+    std::string unit; ///< SI unit ("" for a pure number), documented in Output.md, not in the file
+    std::function<double()> value;
+    Sampling sampling = Sampling::EveryStep;
+};
+
+class CsvColumns {
+public:
+    /// Throws std::logic_error for a name already used or not made of [A-Za-z0-9_.-].
+    void addColumn(std::string name, std::string unit, std::function<double()> value,
+                   Sampling sampling = Sampling::EveryStep);
+    void add(CsvColumn column);
+
+    const std::vector<CsvColumn>& columns() const { return columns_; }
+    std::size_t size() const { return columns_.size(); }
+    bool empty() const { return columns_.empty(); }
+
+private:
+    std::vector<CsvColumn> columns_;
+};
+
+} // namespace janssen

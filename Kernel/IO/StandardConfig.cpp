@@ -1,0 +1,57 @@
+#include "IO/StandardConfig.h"
+
+#include "DPMBase.h"
+#include "IO/InputError.h"
+
+namespace janssen {
+
+void declareStandardKeys(ConfigSchema& schema) {
+    schema.addDouble("time.max", 1.0, "s", "simulated time at which the run ends", Range::nonNegative());
+    schema.addDouble("time.step", 0.0, "s", "time step; 0 = step_fraction x the smallest contact time",
+                     Range::nonNegative());
+    schema.addDouble("time.step_fraction", 0.02, "", "time step as a fraction of the smallest contact time",
+                     Range::leftOpen(0.0, 0.2));
+
+    schema.addString("output.name", "simulation", "base name of every output file");
+    schema.addDouble("output.csv_interval", 0.01, "s",
+                     "averaging interval of the CSV time series; 0 = no CSV", Range::nonNegative());
+    schema.addDouble("output.vtk_interval", 0.0, "s", "time between VTK frames; 0 = no VTK output",
+                     Range::nonNegative());
+    schema.addBool("output.vtk_compress", true, "zlib-compress the VTK files' binary data");
+    schema.addInteger("output.restart_interval", 0, "steps",
+                      "steps between restart files; 0 = only at the end (and on SIGINT/SIGTERM)",
+                      Range::nonNegative());
+    schema.addBool("output.progress", true, "show a progress line on stderr");
+
+    schema.addInteger("random.seed", 5489, "", "seed of the random generator (insertion and the like)",
+                      Range::nonNegative());
+}
+
+void applyStandardKeys(const Config& config, DPMBase& simulation) {
+    const auto name = config.get<std::string>("output.name");
+    if (name.empty() || name.find_first_of("/\\") != std::string::npos || name == "." || name == "..") {
+        throw InputError("config key 'output.name' = '" + name +
+                         "' is not a file name (empty, or has a '/')");
+    }
+    simulation.setName(name);
+    simulation.setTimeMax(config.get<double>("time.max"));
+    const double step = config.get<double>("time.step");
+    if (step > 0.0) {
+        simulation.setTimeStep(step);
+    } else {
+        simulation.setTimeStepFraction(config.get<double>("time.step_fraction"));
+    }
+    simulation.random() = RandomGenerator(config.get<std::uint64_t>("random.seed"));
+}
+
+OutputSettings OutputSettings::fromConfig(const Config& config) {
+    OutputSettings settings;
+    settings.csvInterval = config.get<double>("output.csv_interval");
+    settings.vtkInterval = config.get<double>("output.vtk_interval");
+    settings.vtkCompress = config.get<bool>("output.vtk_compress");
+    settings.restartInterval = config.get<std::uint64_t>("output.restart_interval");
+    settings.progress = config.get<bool>("output.progress");
+    return settings;
+}
+
+} // namespace janssen

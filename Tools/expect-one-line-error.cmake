@@ -1,0 +1,18 @@
+# Runs COMMAND ARGUMENT and fails unless it exits with EXPECTED_EXIT_CODE and prints exactly one
+# line on stderr that names ARGUMENT and contains EXPECTED_MESSAGE.
+execute_process(COMMAND ${COMMAND} ${ARGUMENT} RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE errors)
+if(NOT status EQUAL EXPECTED_EXIT_CODE)
+    message(FATAL_ERROR "exit code ${status}, expected ${EXPECTED_EXIT_CODE}; stderr: ${errors}")
+endif()
+string(REGEX MATCHALL "\n" newlines "${errors}")
+list(LENGTH newlines lines)
+if(NOT lines EQUAL 1)
+    message(FATAL_ERROR "stderr has ${lines} lines, expected one:\n${errors}")
+endif()
+foreach(expected "${ARGUMENT}" "${EXPECTED_MESSAGE}")
+    string(FIND "${errors}" "${expected}" found)
+    if(found EQUAL -1)
+        message(FATAL_ERROR "stderr does not contain '${expected}': ${errors}")
+    endif()
+endforeach()
+message(STATUS "as expected: ${errors}")
