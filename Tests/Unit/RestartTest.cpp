@@ -10,10 +10,13 @@
 #include <boost/crc.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,7 +58,7 @@ void addWalls(DPMBase& simulation, WallOrder order = WallOrder::AsWritten,
         } else if (name == "left") {
             simulation.walls().emplace<InfiniteWall>(name, wall, Vec3(-1, 0, 0), Vec3(0, 0, 0));
         } else if (name == "right" && rightWall == RightWall::Free) {
-            simulation.walls().emplace<FreeWall>(name, wall, Vec3(1, 0, 0), Vec3(boxWidth, 0, 0), 0.02, 0.05,
+            simulation.walls().emplace<FreeWall>(name, wall, Vec3(1, 0, 0), Vec3(boxWidth, 0, 0), 0.05, 0.1,
                                                  simulation.gravity());
         } else if (name == "right") {
             auto& right =
@@ -231,9 +234,15 @@ void expectBitwiseContinuation(const std::string& path, RightWall rightWall) {
     const InfiniteWall& right = *original.walls().find("right");
     ASSERT_GT(right.force().norm(), 0.0) << "the right wall should touch the bed";
     ASSERT_NE(right.origin().x(), boxWidth) << "the right wall should have moved";
+    ::testing::Test::RecordProperty("pair_springs",
+                                    std::to_string(original.interactions().pairSprings().size()));
+    ::testing::Test::RecordProperty("wall_springs",
+                                    std::to_string(original.interactions().wallSprings().size()));
     const std::size_t rebuildsBefore = original.interactions().rebuildCount();
     const WallHistory expected = runRecordingWalls(original, stepsAfter);
     ASSERT_GT(original.interactions().rebuildCount(), rebuildsBefore + 5) << "the lists should be rebuilt";
+    ::testing::Test::RecordProperty("rebuilds_after_restart",
+                                    std::to_string(original.interactions().rebuildCount() - rebuildsBefore));
 
     DPMBase resumed;
     addSpecies(resumed);

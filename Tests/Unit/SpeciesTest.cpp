@@ -46,11 +46,14 @@ TEST(Species, ReducedMassOfAPair) {
 
 TEST(Species, PaperEquation5SignGivesTheWrongContactTime) {
     // With the minus sign printed in Eq. 5 the spring is softer and the contact lasts longer than
-    // requested: tc' = pi / sqrt(pi^2/tc^2 - 2 (ln e / tc)^2). At e = 0.8 that is 1.0101 tc.
+    // requested: tc' = pi tc / sqrt(pi^2 - 2 ln^2 e). At e = 0.8 that is 1.0051 tc.
     const double tc = 1e-4, e = 0.8;
     const double kPerMass = LinearViscoelasticFrictionLaw::paperEquation5StiffnessPerMass(tc, e);
     const double beta = -std::log(e) / tc;
     const double printedContactTime = std::numbers::pi / std::sqrt(kPerMass - beta * beta);
+    EXPECT_NEAR(printedContactTime / tc,
+                std::numbers::pi / std::sqrt(std::pow(std::numbers::pi, 2) - 2 * std::pow(std::log(e), 2)),
+                1e-12);
     EXPECT_GT(printedContactTime / tc, 1.005);
     const double correctedKPerMass = LinearViscoelasticFrictionLaw::stiffnessPerMassFor(tc, e);
     EXPECT_NEAR(std::numbers::pi / std::sqrt(correctedKPerMass - beta * beta), tc, 1e-12 * tc);
