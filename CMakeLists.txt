@@ -33,13 +33,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOCore IOXML)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+if(JANSSEN_BUILD_TESTS)
+    enable_testing() # before the subdirectories, so that Drivers/ and Tools/ can add their tests
+endif()
 
 add_subdirectory(Kernel)
 add_subdirectory(Drivers)
 add_subdirectory(Tools)
 
 if(JANSSEN_BUILD_TESTS)
-    enable_testing()
     find_package(GTest REQUIRED)
     add_subdirectory(Tests/Unit)
     add_subdirectory(Tests/Regression)

@@ -4,5 +4,5 @@ add_library(JanssenKernel STATIC ${kernel_sources})
 target_include_directories(JanssenKernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(JanssenKernel
     PUBLIC Eigen3::Eigen Boost::program_options ${VTK_LIBRARIES}
-    PRIVATE janssen_options)
+    PRIVATE janssen_options OpenMP::OpenMP_CXX)
 vtk_module_autoinit(TARGETS JanssenKernel MODULES ${VTK_LIBRARIES})

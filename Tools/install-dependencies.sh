@@ -8,7 +8,7 @@ packages=(
     libeigen3-dev libboost-dev libboost-program-options-dev
     libvtk9-dev libgtest-dev libgmock-dev libbenchmark-dev
     clang-format
-    python3 python3-numpy python3-matplotlib python3-scipy
+    python3 python3-numpy python3-matplotlib python3-scipy python3-pytest
 )
 
 missing=()

@@ -25,7 +25,9 @@ covariance s^2 (J^T J)^-1 with s^2 = sum r^2 / (n - 1) estimated from the residu
 
 H0 (and with it eta) is, by default, the bed height measured at the start of the stroke (the
 H_measured column of the first stroke row; a static bed's own final H_measured); --h0 model uses
-box.model_height (the paper's H0 = 0.75 m, the height of the box), --h0 both reports both.
+box.model_height (the paper's H0 = 0.75 m, the height of the box), --h0 both reports both. All
+three models depend on kappa and H0 only through kappa H0 W0, so the choice rescales kappa and
+changes nothing else; use --h0 model to compare kappa with the paper's 0.225.
 
 Output: a table on stdout, one row per data set, model and H0 choice, and rows for the joint fit of
 all data sets with one kappa (as the paper does), its distance from the paper's kappa = 0.225, and
@@ -140,6 +142,26 @@ def dynamic_decay_length(width, bed, kappa, reading):
     raise ValueError(f"unknown reading of Eq. 17 '{reading}' (literal or consistent)")
 
 
+def fixed_point_height_ratio(wall_factor):
+    """The self-consistent reading of Eq. 17, where lambda~ is built from kappa~ itself, as a check.
+
+    With lambda~ = W D0 / (2 (W + D0) c kappa~) (c = mu_w: Eq. 2 with kappa~; c = 1: Eq. 8 without
+    its mu) and kappa~ from Eq. 17 with lambda~ in place of lambda, x = H / lambda~ must solve
+    phi(x) = x / (1 - exp(-x)) - 1 = x / c. Since phi(0) = 0, phi'(0) = 1/2, phi is convex and
+    phi(x) < x, a root x > 0 exists only for 1 < c < 2; it then depends on c alone, so that F_base =
+    M_p g (1 - exp(-x)) / x is a fixed share of the weight, with no kappa left to fit. Returns that
+    root, or None when there is none (c <= 1 or c >= 2: only x -> 0, no Janssen effect at all).
+    Documentation/Analysis.md gives the derivation; it is why this reading is not a model."""
+    if not 1.0 < wall_factor < 2.0:
+        return None
+    from scipy.optimize import brentq
+    f = lambda x: float(_excess(x)) - x / wall_factor  # noqa: E731 - negative below the root, positive above
+    upper = 1.0
+    while f(upper) < 0:
+        upper *= 2.0
+    return brentq(f, 1e-6, upper, xtol=1e-14)
+
+
 def model_decay_length(model, width, bed, kappa):
     """The lambda that model puts into Eq. 12 at width W (the static one for the classical model)."""
     if model == "classical":
@@ -251,7 +273,9 @@ def bin_by_width(width, force, bin_width):
     width, force = width[order], force[order]
     if bin_width <= 0:
         return width, force, np.full(width.size, np.nan), np.ones(width.size, dtype=int)
-    index = np.floor((width - width[0]) / bin_width).astype(int)
+    # The last bin is closed on the right, so that the stroke's end point does not make a bin of its own.
+    bins = max(1, math.ceil((width[-1] - width[0]) / bin_width - 1e-9))
+    index = np.minimum(np.floor((width - width[0]) / bin_width).astype(int), bins - 1)
     result = []
     for k in np.unique(index):
         chosen = index == k
@@ -406,14 +430,15 @@ def relative_residuals(model, kappa, points):
     return np.concatenate([base_force(model, w, bed, kappa) / f - 1.0 for bed, w, f in points])
 
 
-def fit_kappa(model, points, h0_mode="measured", names=("data",)):
+def fit_kappa(model, points, h0_mode="measured", names=("data",), reference=0):
     """Fits one kappa to the points [(bed, widths, forces), ...] by relative least squares.
 
     The objective is monotonic in kappa for all three models, but flat for very small and very large
     kappa; a scan over a logarithmic grid finds the basin, least_squares polishes. The uncertainty is
     sqrt(s^2 / (J^T J)) with s^2 = sum r^2 / (n - 1): the relative noise level is estimated from the
     scatter of the residuals, so model misfit shows up as a larger uncertainty (NaN with one point,
-    which the model passes through exactly, or when kappa ends on a bound of its range)."""
+    which the model passes through exactly, or when kappa ends on a bound of its range). lambda(W0)
+    is reported for the bed of points[reference]."""
     grid = np.geomspace(KAPPA_BOUNDS[0] * 10, KAPPA_BOUNDS[1] / 10, 61)
     costs = [np.sum(relative_residuals(model, k, points) ** 2) for k in grid]
     start = float(grid[int(np.nanargmin(costs))])
@@ -429,7 +454,7 @@ def fit_kappa(model, points, h0_mode="measured", names=("data",)):
     else:
         kappa_err = float("nan")
     paper = relative_residuals(model, PAPER_KAPPA, points)
-    bed = points[0][0]
+    bed = points[reference][0]
     return Fit(model=model, h0_mode=h0_mode, names=tuple(names), kappa=kappa, kappa_err=kappa_err,
                at_bound=at_bound, n_points=n, rms_rel=float(np.sqrt(np.mean(residuals ** 2))),
                max_rel=float(np.max(np.abs(residuals))),
@@ -449,7 +474,9 @@ def fit_datasets(datasets, models=MODELS, h0_modes=("measured",), joint=True):
                                       (data.name,)))
             if joint and len(datasets) > 1:
                 points = [(d.beds[h0_mode], d.width, d.force) for d in datasets]
-                fits.append(fit_kappa(model, points, h0_mode, tuple(d.name for d in datasets)))
+                # lambda(W0) of a joint fit: at the W0 of the first dynamic run (a stroke's start)
+                reference = next((k for k, d in enumerate(datasets) if d.kind != "static"), 0)
+                fits.append(fit_kappa(model, points, h0_mode, tuple(d.name for d in datasets), reference))
     return fits
 
 
@@ -525,10 +552,12 @@ def print_claims(fits, out):
                 continue
             at_paper = sum(singles[(model, n)].rms_rel_paper < singles[("classical", n)].rms_rel_paper
                            for n in names)
-            at_best = sum(singles[(model, n)].rms_rel < singles[("classical", n)].rms_rel for n in names)
+            # A one-point data set (a static bed) is matched exactly by every model at its own best kappa.
+            several = [n for n in names if singles[("classical", n)].n_points > 1]
+            at_best = sum(singles[(model, n)].rms_rel < singles[("classical", n)].rms_rel for n in several)
             print(f"  {model}: fits better than classical (smaller RMS) in {at_paper} of {len(names)} data sets "
-                  f"with kappa = 0.225 for both, in {at_best} of {len(names)} with each model's own best kappa",
-                  file=out)
+                  f"with kappa = 0.225 for both; in {at_best} of the {len(several)} with more than one point with "
+                  "each model's own best kappa", file=out)
 
 
 def main(argv=None):

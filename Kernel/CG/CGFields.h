@@ -27,10 +27,12 @@ struct CGFields {
     Vec3 momentum = Vec3::Zero();
     /// sum_i m_i v_i (x) v_i phi(r - r_i) [Pa]; the kinetic stress is this minus rho V (x) V.
     Matrix3 momentumFlux = Matrix3::Zero();
-    /// sigma^c = sum_contacts f (x) b int_0^1 phi(r - r_i + s b) ds [Pa], b the branch vector
-    /// (r_i - r_j for a pair, r_i - contact point for a wall contact), f the force on i.
+    /// sigma^c = sum_contacts f (x) b int_0^1 phi(r - r_i + s b) ds [Pa], f the force on particle i
+    /// and b the branch vector: r_i - r_j for a pair; for a wall contact r_i - c, with c the contact
+    /// point on the wall's surface (the foot of the perpendicular from r_i).
     Matrix3 contactStress = Matrix3::Zero();
-    /// t = sum_wall contacts f phi(r - c) [N/m^3]: the force per volume the walls exert on the grains.
+    /// t = sum_wall contacts f phi(r - c) [N/m^3]: the force per volume the walls exert on the grains,
+    /// concentrated on the walls' surfaces.
     Vec3 interactionForceDensity = Vec3::Zero();
 
     /// V = momentum / density; zero where there is no mass.

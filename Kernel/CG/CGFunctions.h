@@ -131,8 +131,10 @@ public:
         const double scale = std::numbers::sqrt2 * width_;
         const double alongLine = std::sqrt(0.5 * std::numbers::pi) * width_ *
                                  (std::erf(segment.vEnd / scale) - std::erf(segment.vBegin / scale));
-        return normalisation_[static_cast<std::size_t>(dimensions)] *
-               std::exp(-segment.closestSquared * inverseTwoWidthSquared_) * alongLine / segment.length;
+        // In 1-D profiles the line passes through the point (b = 0): skip exp(0).
+        const double acrossLine =
+            segment.closestSquared > 0.0 ? std::exp(-segment.closestSquared * inverseTwoWidthSquared_) : 1.0;
+        return normalisation_[static_cast<std::size_t>(dimensions)] * acrossLine * alongLine / segment.length;
     }
 
     std::string description() const { return "Gaussian(w = " + std::to_string(width_) + " m, cutoff 3w)"; }

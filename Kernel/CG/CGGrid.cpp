@@ -67,7 +67,11 @@ CGGrid::IndexRange CGGrid::pointsBetween(int direction, double low, double high)
 
 bool CGGrid::inAveragedExtent(const Vec3& x) const {
     for (int k = 0; k < 3; ++k) {
-        if (!resolved_[static_cast<std::size_t>(k)] && (x[k] < domain_.min[k] || x[k] > domain_.max[k])) {
+        // Closed interval, widened by round-off: a wall contact placed on a wall that forms a face of
+        // the domain must count even if x + (W - x) came out one ulp beyond W.
+        const double roundOff = 1e-12 * (domain_.max[k] - domain_.min[k]);
+        if (!resolved_[static_cast<std::size_t>(k)] &&
+            (x[k] < domain_.min[k] - roundOff || x[k] > domain_.max[k] + roundOff)) {
             return false;
         }
     }

@@ -71,7 +71,7 @@ public:
 
     /// The kernel's factor from the averaged directions, 1 / prod(L_k) (1 for XYZ).
     double averagedWeight() const { return averagedWeight_; }
-    /// True when x lies inside the domain along every averaged direction.
+    /// True when x lies inside the closed domain (up to round-off) along every averaged direction.
     bool inAveragedExtent(const Vec3& x) const;
     /// Restricts [sBegin, sEnd] to the part of the segment a + s (b - a) that lies inside the domain
     /// along every averaged direction; returns false if none of it does.

@@ -37,12 +37,18 @@ public:
     }
 
     /// The contact stress along the branch vector from the particle's centre to its partner's
-    /// centre (pairs) or to the contact point (walls), and for wall contacts the interaction force
-    /// density at the contact point.
-    void addContact(const ContactView& contact, const ParticleHandler& particles) {
+    /// centre (pairs) or to the wall's surface (walls), and for wall contacts the interaction force
+    /// density there.
+    ///
+    /// A wall contact is placed on the wall's surface, at the foot of the perpendicular from the
+    /// centre, rather than in the middle of the overlap (which lies half an overlap inside the
+    /// wall, on the same line): the wall's force acts where the wall is, so a domain whose faces
+    /// are the walls holds every wall force. Any point on that line makes the momentum balance exact.
+    void addContact(const ContactView& contact, const ParticleHandler& particles, const WallHandler& walls) {
         const Vec3& centre = particles.position[contact.first];
-        const Vec3& branchEnd =
-            contact.isWallContact ? contact.contactPoint : particles.position[contact.second];
+        const Vec3 branchEnd = contact.isWallContact
+                                   ? Vec3(centre - walls[contact.second].distance(centre) * contact.normal)
+                                   : particles.position[contact.second];
         double sBegin = 0.0;
         double sEnd = 1.0;
         if (grid_.clipToAveragedExtent(centre, branchEnd, sBegin, sEnd)) {
@@ -56,8 +62,8 @@ public:
                                  }
                              });
         }
-        if (contact.isWallContact && grid_.inAveragedExtent(contact.contactPoint)) {
-            const Vec3& where = contact.contactPoint;
+        if (contact.isWallContact && grid_.inAveragedExtent(branchEnd)) {
+            const Vec3& where = branchEnd;
             forEachPointNear(where, where, [&](CGFields& fields, const Vec3& point) {
                 const double phi = kernelAt(point - where);
                 if (phi != 0.0) {
@@ -131,7 +137,7 @@ CGFieldGrid CoarseGraining::evaluate(double time, const ParticleHandler& particl
             FieldAccumulator accumulator(grid_, function, result.fields);
             addParticles(accumulator, particles);
             interactions.forEachContact(particles, walls, species, [&](const ContactView& contact) {
-                accumulator.addContact(contact, particles);
+                accumulator.addContact(contact, particles, walls);
             });
         },
         function_);

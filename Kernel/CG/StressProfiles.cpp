@@ -136,8 +136,8 @@ bool StressProfiles::sample(const DPMBase& simulation) {
 StressProfile StressProfiles::result() const {
     const Sums mean = average_.average();
     StressProfile profile;
-    profile.time = mean.section.time;
-    profile.samples = mean.section.samples;
+    profile.time = average_.meanTime();
+    profile.samples = average_.sampleCount();
     const std::size_t n = mean.section.size();
     for (std::size_t j = 0; j < n; ++j) {
         const CGFields& whole = mean.section[j];

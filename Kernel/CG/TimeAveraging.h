@@ -81,6 +81,10 @@ public:
     std::size_t sampleCount() const { return samples_; }
     bool empty() const { return samples_ == 0; }
     double totalWeight() const { return totalWeight_; }
+    /// The weighted mean time of the snapshots (zero before the first).
+    double meanTime() const { return totalWeight_ > 0.0 ? weightedTime_ / totalWeight_ : 0.0; }
+    double firstTime() const { return firstTime_; }
+    double lastTime() const { return lastTime_; }
 
     /// The weighted mean of the snapshots added so far. Throws std::logic_error if there are none.
     Fields average() const {
@@ -95,7 +99,7 @@ public:
                           mean.lastTime;
                           mean.samples;
                       }) {
-            mean.time = weightedTime_ / totalWeight_;
+            mean.time = meanTime();
             mean.firstTime = firstTime_;
             mean.lastTime = lastTime_;
             mean.samples = samples_;

@@ -44,7 +44,7 @@ std::vector<std::string> rowsToKeep(const std::filesystem::path& path, const std
     return rows;
 }
 
-constexpr auto publishEvery = std::chrono::seconds(5);
+constexpr auto publishEvery = std::chrono::seconds(2);
 
 } // namespace
 
@@ -118,7 +118,7 @@ void CsvTimeSeries::record(double time, std::uint64_t step) {
     ++stepsInRow_;
     if (step % stepsPerRow_ == 0) {
         writeRow();
-        if (std::chrono::steady_clock::now() - lastPublished_ > publishEvery) {
+        if (!publishedOnce_ || std::chrono::steady_clock::now() - lastPublished_ > publishEvery) {
             publish();
         }
     }
@@ -148,6 +148,7 @@ void CsvTimeSeries::publish() {
     std::filesystem::copy_file(partPath_, temporary, std::filesystem::copy_options::overwrite_existing);
     replaceFile(temporary, path_);
     lastPublished_ = std::chrono::steady_clock::now();
+    publishedOnce_ = true;
 }
 
 void CsvTimeSeries::finish() {

@@ -8,9 +8,9 @@
 /// step is its last step, and every column is the mean of its values over the interval: at every
 /// step, or at csvSpreadSamplesPerRow evenly spaced steps for Sampling::Spread columns.
 ///
-/// Rows are appended to <path>.part as they are made. Every few seconds, and at the end, the
-/// complete rows are copied to <path> through a temporary file and a rename, so <path> always
-/// holds complete rows; finish() then renames <path>.part itself to <path>.
+/// Rows are appended to <path>.part as they are made. After the first row, then at most every 2 s
+/// of wall-clock time, the complete rows are copied to <path> through a temporary file and a
+/// rename, so <path> always holds complete rows; finish() then renames <path>.part itself to <path>.
 
 #include "IO/CsvColumns.h"
 
@@ -57,6 +57,7 @@ private:
     std::vector<std::uint64_t> spreadSampleSteps_; ///< positions 1..stepsPerRow within a row
     std::ofstream part_;
     bool finished_ = false;
+    bool publishedOnce_ = false;
     std::size_t rowCount_ = 0;
     std::chrono::steady_clock::time_point lastPublished_;
 

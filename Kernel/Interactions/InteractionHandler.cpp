@@ -1,5 +1,6 @@
 #include "Interactions/InteractionHandler.h"
 
+#include "Interactions/ContactKernels.h"
 #include "Interactions/NumericalInstability.h"
 #include "Interactions/TangentialSpring.h"
 
@@ -88,6 +89,9 @@ void InteractionHandler::rebuild(const ParticleHandler& particles, const WallHan
 
     rebuildPairs(particles, carriedPairs);
     rebuildWalls(particles, walls, carriedWalls);
+    if (threads_ > 1) {
+        buildIncomingIndex(particles.size());
+    }
 
     positionAtBuild_ = particles.position;
     wallOffsetAtBuild_.resize(walls.size());
@@ -148,6 +152,17 @@ void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const Wa
 
 void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls,
                                        const SpeciesHandler& species, const Vec3& gravity, double timeStep) {
+    if (threads_ > 1) {
+        if (incomingStart_.size() != particles.size() + 1) {
+            buildIncomingIndex(particles.size());
+        }
+        if (species.anyFriction()) {
+            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep);
+        } else {
+            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep);
+        }
+        return;
+    }
     for (std::size_t i = 0; i < particles.size(); ++i) {
         particles.force[i] = particles.mass[i] * gravity;
         particles.torque[i].setZero();
@@ -164,119 +179,55 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
     }
 }
 
-// The particle-particle force loop. n points from j to i; the contact point sits in the middle of
-// the overlap, a_i = r_i - delta/2 from the centre of i and a_j = r_j - delta/2 from that of j.
+// The serial force loops. Each particle's force is the sum, in this order, of m g, its contacts as
+// the partner j of lower-numbered particles, its own row of partners, then its wall contacts; the
+// parallel loops (ParallelForces.cpp) add the same terms in the same order.
 template <bool Friction>
 void InteractionHandler::computePairForces(ParticleHandler& particles, const SpeciesHandler& species,
                                            double timeStep) {
-    const Vec3* x = particles.position.data();
-    const Vec3* v = particles.velocity.data();
-    const Vec3* w = particles.angularVelocity.data();
-    const double* r = particles.radius.data();
-    const double* inverseMass = particles.inverseMass.data();
-    const SpeciesIndex* s = particles.species.data();
     Vec3* f = particles.force.data();
     Vec3* t = particles.torque.data();
     const std::size_t n = particles.size();
-
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 xi = x[i];
-        const double ri = r[i];
+    for (std::uint32_t i = 0; i < n; ++i) {
         for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
             const std::uint32_t j = pairs_.partner[e];
-            const Vec3 separation = xi - x[j];
-            const double distanceSquared = separation.squaredNorm();
-            const double touching = ri + r[j];
-            if (distanceSquared >= touching * touching) {
-                if constexpr (Friction) {
-                    pairs_.spring[e].setZero();
-                }
+            const ContactForce contact =
+                pairContactForce<Friction>(particles, i, j, pairs_.spring[e], species, timeStep);
+            if (!contact.touching) {
                 continue;
             }
-            const double distance = std::sqrt(distanceSquared);
-            const Vec3 normal = separation / distance;
-            const double overlap = touching - distance;
-            const LinearViscoelasticFrictionLaw& law = species.pairLaw(s[i], s[j]);
-            const double reducedMass = 1.0 / (inverseMass[i] + inverseMass[j]);
-            const double massScale = law.massScale(reducedMass);
-            const double stiffness = massScale * law.stiffnessPerMass();
-            const double damping = massScale * law.dampingPerMass();
-
+            f[i] += contact.force;
+            f[j] -= contact.force;
             if constexpr (Friction) {
-                const double armI = ri - 0.5 * overlap;
-                const double armJ = r[j] - 0.5 * overlap;
-                const Vec3 relativeVelocity = v[i] - v[j] - (armI * w[i] + armJ * w[j]).cross(normal);
-                const double normalVelocity = relativeVelocity.dot(normal);
-                const double normalForce = stiffness * overlap - damping * normalVelocity;
-                const Vec3 tangentialVelocity = relativeVelocity - normalVelocity * normal;
-                const Vec3 tangential = tangentialForce(
-                    pairs_.spring[e], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
-                    law.tangentialDampingRatio() * damping, law.slidingFriction() * std::abs(normalForce),
-                    timeStep);
-                const Vec3 total = normalForce * normal + tangential;
-                f[i] += total;
-                f[j] -= total;
-                const Vec3 lever = normal.cross(tangential);
-                t[i] -= armI * lever;
-                t[j] -= armJ * lever;
-            } else {
-                const double normalVelocity = (v[i] - v[j]).dot(normal);
-                const Vec3 total = (stiffness * overlap - damping * normalVelocity) * normal;
-                f[i] += total;
-                f[j] -= total;
+                t[i] += contact.torqueOnFirst;
+                t[j] += contact.torqueOnSecond;
             }
         }
     }
 }
 
-// The particle-wall force loop. The contact normal m = -n_wall points from the wall to the particle.
 template <bool Friction>
 void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandler& walls,
                                            const SpeciesHandler& species, double timeStep) {
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
         InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];
-        const Vec3 normal = -wall.normal();
-        const Vec3 wallVelocity = wall.velocity();
         Vec3 wallForce = Vec3::Zero();
         Vec3 wallTorque = Vec3::Zero();
         for (std::size_t k = 0; k < list.particle.size(); ++k) {
             const std::uint32_t i = list.particle[k];
-            const Vec3& xi = particles.position[i];
-            const double ri = particles.radius[i];
-            const double overlap = ri - wall.distance(xi);
-            if (overlap <= 0.0) {
-                if constexpr (Friction) {
-                    list.spring[k].setZero();
-                }
+            const ContactForce contact =
+                wallContactForce<Friction>(particles, i, wall, list.spring[k], species, timeStep);
+            if (!contact.touching) {
                 continue;
             }
-            const LinearViscoelasticFrictionLaw& law = species.pairLaw(particles.species[i], wall.species());
-            const double massScale = law.massScale(particles.mass[i]);
-            const double stiffness = massScale * law.stiffnessPerMass();
-            const double damping = massScale * law.dampingPerMass();
-            const double arm = ri - 0.5 * overlap;
-            Vec3 total;
+            particles.force[i] += contact.force;
             if constexpr (Friction) {
-                const Vec3 relativeVelocity =
-                    particles.velocity[i] - wallVelocity - arm * particles.angularVelocity[i].cross(normal);
-                const double normalVelocity = relativeVelocity.dot(normal);
-                const double normalForce = stiffness * overlap - damping * normalVelocity;
-                const Vec3 tangentialVelocity = relativeVelocity - normalVelocity * normal;
-                const Vec3 tangential = tangentialForce(
-                    list.spring[k], normal, tangentialVelocity, law.tangentialStiffnessRatio() * stiffness,
-                    law.tangentialDampingRatio() * damping, law.slidingFriction() * std::abs(normalForce),
-                    timeStep);
-                total = normalForce * normal + tangential;
-                particles.torque[i] -= arm * normal.cross(tangential);
-            } else {
-                const double normalVelocity = (particles.velocity[i] - wallVelocity).dot(normal);
-                total = (stiffness * overlap - damping * normalVelocity) * normal;
+                particles.torque[i] += contact.torqueOnFirst;
             }
-            particles.force[i] += total;
-            const Vec3 contactPoint = xi - arm * normal;
-            wallForce -= total;
-            wallTorque -= (contactPoint - wall.origin()).cross(total);
+            const Vec3 contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
+            wallForce -= contact.force;
+            wallTorque -= (contactPoint - wall.origin()).cross(contact.force);
         }
         wall.addForce(wallForce, wallTorque);
     }

@@ -4,9 +4,9 @@
 /// tangential springs) and rebuilds them from linked cells when the skin criterion asks for it;
 /// springs survive every rebuild and vanish when their contact opens.
 
+#include "Interactions/ContactKernels.h"
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
-#include "Interactions/TangentialSpring.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/WallHandler.h"
@@ -44,6 +44,12 @@ public:
     /// means "choose": 0.1 times the largest particle diameter, set at the next rebuild.
     void setSkin(double skin) { requestedSkin_ = skin; }
     double skin() const { return skin_; }
+
+    /// Threads of the force loops (OpenMP; 1 = the serial loops). Any thread count gives the same
+    /// forces bit for bit: the parallel loops store each pair's force and add them to the particles
+    /// in the serial loop's order (ParallelForces.cpp).
+    void setThreadCount(unsigned threads) { threads_ = threads > 0 ? threads : 1; }
+    unsigned threadCount() const { return threads_; }
 
     /// Marks the lists stale (particles were added, removed or moved by hand).
     void invalidate() { valid_ = false; }
@@ -88,9 +94,26 @@ private:
     template <bool Friction>
     void computeWallForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                            double timeStep);
+    template <bool Friction>
+    void computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
+                                 const SpeciesHandler& species, const Vec3& gravity, double timeStep);
+    void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     void rebuildWalls(const ParticleHandler& particles, const WallHandler& walls,
                       std::vector<StoredSpring>& carried);
+
+    unsigned threads_ = 1;
+    // Buffers of the parallel force loops, sized at each rebuild: each pair's force on i and the
+    // torques on i and j, and for each particle the pairs in which it is the partner j.
+    std::vector<Vec3> pairForce_;
+    std::vector<std::uint8_t> pairTouching_;
+    std::vector<std::uint8_t> wallTouching_;
+    std::vector<Vec3> pairTorqueOnFirst_;
+    std::vector<Vec3> pairTorqueOnSecond_;
+    std::vector<std::uint32_t> incomingStart_;
+    std::vector<std::uint32_t> incomingPair_;
+    std::vector<Vec3> wallContactForce_;
+    std::vector<Vec3> wallContactTorque_;
 
     double requestedSkin_ = 0.0;
     double skin_ = 0.0;
@@ -111,75 +134,53 @@ void InteractionHandler::forEachContact(const ParticleHandler& particles, const 
     if (!valid_) {
         return;
     }
+    // The kernels advance the spring they are given by dt; a copy and dt = 0 leave the state alone.
     const bool friction = species.anyFriction();
+    auto contactOf = [&](auto kernel, Vec3 spring) {
+        return friction ? kernel.template operator()<true>(spring)
+                        : kernel.template operator()<false>(spring);
+    };
     ContactView view;
-    for (std::size_t i = 0; i + 1 < pairs_.rowStart.size(); ++i) {
+    for (std::uint32_t i = 0; i + 1 < pairs_.rowStart.size(); ++i) {
         for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
             const std::uint32_t j = pairs_.partner[e];
-            const Vec3 separation = particles.position[i] - particles.position[j];
-            const double distance = separation.norm();
-            const double overlap = particles.radius[i] + particles.radius[j] - distance;
-            if (overlap <= 0.0) {
+            const ContactForce contact = contactOf(
+                [&]<bool Friction>(Vec3& spring) {
+                    return pairContactForce<Friction>(particles, i, j, spring, species, 0.0);
+                },
+                pairs_.spring[e]);
+            if (!contact.touching) {
                 continue;
             }
-            const auto& law = species.pairLaw(particles.species[i], particles.species[j]);
-            const double reducedMass = 1.0 / (particles.inverseMass[i] + particles.inverseMass[j]);
-            const double k = law.normalStiffness(reducedMass);
-            const double gamma = law.normalDamping(reducedMass);
-            view.first = static_cast<std::uint32_t>(i);
+            view.first = i;
             view.second = j;
             view.isWallContact = false;
-            view.normal = separation / distance;
-            view.overlap = overlap;
-            const double armI = particles.radius[i] - 0.5 * overlap;
-            const double armJ = particles.radius[j] - 0.5 * overlap;
-            view.contactPoint = particles.position[i] - armI * view.normal;
-            const Vec3 relative = particles.velocity[i] - particles.velocity[j] -
-                                  (armI * particles.angularVelocity[i] + armJ * particles.angularVelocity[j])
-                                      .cross(view.normal);
-            const double normalVelocity = relative.dot(view.normal);
-            const double normalForce = k * overlap - gamma * normalVelocity;
-            view.force = normalForce * view.normal;
-            if (friction && law.hasFriction()) {
-                Vec3 spring = pairs_.spring[e];
-                view.force +=
-                    tangentialForce(spring, view.normal, relative - normalVelocity * view.normal,
-                                    law.tangentialStiffnessRatio() * k, law.tangentialDampingRatio() * gamma,
-                                    law.slidingFriction() * std::abs(normalForce), 0.0);
-            }
+            view.normal = contact.normal;
+            view.overlap = contact.overlap;
+            view.contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
+            view.force = contact.force;
             visit(static_cast<const ContactView&>(view));
         }
     }
     for (std::size_t w = 0; w < walls.size() && w < wallLists_.size(); ++w) {
         const auto& list = wallLists_[w];
-        const Vec3 normal = -walls[w].normal();
         for (std::size_t c = 0; c < list.particle.size(); ++c) {
             const std::uint32_t i = list.particle[c];
-            const double overlap = particles.radius[i] - walls[w].distance(particles.position[i]);
-            if (overlap <= 0.0) {
+            const ContactForce contact = contactOf(
+                [&]<bool Friction>(Vec3& spring) {
+                    return wallContactForce<Friction>(particles, i, walls[w], spring, species, 0.0);
+                },
+                list.spring[c]);
+            if (!contact.touching) {
                 continue;
             }
-            const auto& law = species.pairLaw(particles.species[i], walls[w].species());
-            const double k = law.normalStiffness(particles.mass[i]);
-            const double gamma = law.normalDamping(particles.mass[i]);
-            const double arm = particles.radius[i] - 0.5 * overlap;
             view.first = i;
             view.second = static_cast<std::uint32_t>(w);
             view.isWallContact = true;
-            view.normal = normal;
-            view.overlap = overlap;
-            view.contactPoint = particles.position[i] - arm * normal;
-            const Vec3 relative = particles.velocity[i] - walls[w].velocity() -
-                                  arm * particles.angularVelocity[i].cross(normal);
-            const double normalVelocity = relative.dot(normal);
-            const double normalForce = k * overlap - gamma * normalVelocity;
-            view.force = normalForce * normal;
-            if (friction && law.hasFriction()) {
-                Vec3 spring = list.spring[c];
-                view.force += tangentialForce(
-                    spring, normal, relative - normalVelocity * normal, law.tangentialStiffnessRatio() * k,
-                    law.tangentialDampingRatio() * gamma, law.slidingFriction() * std::abs(normalForce), 0.0);
-            }
+            view.normal = contact.normal;
+            view.overlap = contact.overlap;
+            view.contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
+            view.force = contact.force;
             visit(static_cast<const ContactView&>(view));
         }
     }

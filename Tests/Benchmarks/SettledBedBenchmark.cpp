@@ -7,6 +7,7 @@
 /// `particle-timesteps/s: <median>`.
 
 #include "DPMBase.h"
+#include "IO/RestartFile.h"
 #include "Particles/RandomInsertion.h"
 
 #include <boost/program_options.hpp>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <vector>
 
@@ -30,6 +32,9 @@ struct BenchmarkSettings {
     std::size_t steps = 2000;
     std::size_t repeats = 5;
     std::uint64_t seed = 1;
+    std::string bedFile; ///< settled bed to reuse (written on the first run)
+    unsigned threads = 1;
+    double wallVelocity = 0.0; ///< > 0: the x = W wall moves out at this speed while timing
 };
 
 class PaperBed : public DPMBase {
@@ -75,6 +80,7 @@ double median(std::vector<double> values) {
 } // namespace
 
 int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0); // line by line, also into a log file
     BenchmarkSettings settings;
     po::options_description options("settled-bed-benchmark options");
     options.add_options()("help", "show this help")(
@@ -85,7 +91,13 @@ int main(int argc, char** argv) {
                   "simulated pouring and settling time before timing [s]")(
         "steps", po::value(&settings.steps)->default_value(settings.steps), "time steps per timed repeat")(
         "repeats", po::value(&settings.repeats)->default_value(settings.repeats), "number of timed repeats")(
-        "seed", po::value(&settings.seed)->default_value(settings.seed), "random seed of the fill");
+        "seed", po::value(&settings.seed)->default_value(settings.seed), "random seed of the fill")(
+        "bed", po::value(&settings.bedFile),
+        "restart file of the settled bed: read if it exists, else written after settling (default: "
+        "settled-bed-N<N>-tc<tc>.restart in the current directory)")(
+        "threads", po::value(&settings.threads)->default_value(settings.threads),
+        "OpenMP threads")("wall-velocity", po::value(&settings.wallVelocity)->default_value(0.0),
+                          "if > 0, the x = W wall moves outward at this speed [m/s] during the timed steps");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -103,24 +115,44 @@ int main(int argc, char** argv) {
         return 2;
     }
 
-    PaperBed bed(settings);
-    bed.initialize();
-    const auto settleStart = std::chrono::steady_clock::now();
-    const auto settleSteps = static_cast<std::uint64_t>(settings.settleTime / bed.timeStepSize());
-    for (std::uint64_t s = 0; s < settleSteps; ++s) {
-        bed.timeStep();
+    if (settings.bedFile.empty()) {
+        char name[128];
+        std::snprintf(name, sizeof name, "settled-bed-N%zu-tc%g.restart", settings.particles,
+                      settings.contactTime);
+        settings.bedFile = name;
     }
-    const double settleSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - settleStart).count();
+    PaperBed bed(settings);
+    bed.interactions().setThreadCount(settings.threads);
+    if (std::filesystem::exists(settings.bedFile)) {
+        bed.setupInitialConditions();
+        applyRestart(readRestartFile(settings.bedFile), bed);
+        std::printf("bed: read the settled bed from %s\n", settings.bedFile.c_str());
+    } else {
+        bed.initialize();
+        const auto settleStart = std::chrono::steady_clock::now();
+        const auto settleSteps = static_cast<std::uint64_t>(settings.settleTime / bed.timeStepSize());
+        for (std::uint64_t s = 0; s < settleSteps; ++s) {
+            bed.timeStep();
+        }
+        const double settleSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - settleStart).count();
+        std::printf("bed: settled for %.2f s simulated (%.1f s wall, %.3g particle-steps/s), written to %s\n",
+                    settings.settleTime, settleSeconds,
+                    static_cast<double>(settleSteps * bed.particles().size()) / settleSeconds,
+                    settings.bedFile.c_str());
+        writeRestartFile(settings.bedFile, bed, "");
+    }
     const double weight = bed.particles().totalMass() * 9.81;
     const auto stats = bed.contactStatistics();
     std::printf(
-        "bed: N = %zu, dt = %.3g s, settled for %.2f s simulated (%.1f s wall, %.3g particle-steps/s)\n",
-        bed.particles().size(), bed.timeStepSize(), settings.settleTime, settleSeconds,
-        static_cast<double>(settleSteps * bed.particles().size()) / settleSeconds);
-    std::printf("bed: kinetic energy %.3g J, contacts %zu + %zu wall, max overlap %.3g d, F_base/Mg = %.4f\n",
-                bed.particles().kineticEnergy(), stats.particleContacts, stats.wallContacts,
-                stats.maxRelativeOverlap, -bed.walls()[0].force().z() / weight);
+        "bed: N = %zu, dt = %.3g s, kinetic energy %.3g J, contacts %zu + %zu wall, max overlap %.3g d, "
+        "F_base/Mg = %.4f, threads %u\n",
+        bed.particles().size(), bed.timeStepSize(), bed.particles().kineticEnergy(), stats.particleContacts,
+        stats.wallContacts, stats.maxRelativeOverlap, -bed.walls()[0].force().z() / weight, settings.threads);
+    if (settings.wallVelocity > 0.0) {
+        bed.walls()[2].setConstantVelocity(Vec3(settings.wallVelocity, 0, 0), bed.time());
+        std::printf("moving wall: x = W moves out at %.3g m/s while timing\n", settings.wallVelocity);
+    }
 
     std::vector<double> rates;
     const std::size_t rebuildsBefore = bed.interactions().rebuildCount();

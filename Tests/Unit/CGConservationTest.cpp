@@ -59,8 +59,9 @@ std::vector<KernelCase> kernelCases() {
         // Gaussian, h = w/10: the 1.1 % jump at the cutoff aliases at order 1.4e-3 h/w = 1.4e-4 per
         // resolved direction: tolerance 5e-4. Not run in 3-D, where this spacing is too costly.
         {GaussianFunction(w), 0.1 * w, 5e-4, false},
-        // Lucy, c = 3w, h = c/4: its third derivative jumps at the cutoff, error about 0.07 (h/c)^4 =
-        // 3e-4 per direction at worst: tolerance 1e-3.
+        // Lucy, c = 3w, h = c/4: its third derivative jumps at r = 0 and r = c, so the midpoint rule
+        // errs by at most 0.25 (h/c)^4 = 1e-3 per grain and direction (random grain positions
+        // average this down by 1-2 orders): tolerance 1e-3.
         {LucyFunction(3.0 * w), 0.75 * w, 1e-3, true},
         // Heaviside bins of width 2h = spacing: each centre falls in exactly one bin: exact (1e-12).
         {HeavisideFunction(0.5 * w), w, 1e-12, true},

@@ -1,15 +1,17 @@
 // The command line of every driver: its options, how they resolve into a config, the help text,
-// and the exit codes of solve(argc, argv), run on a tiny scene.
+// and the exit codes of solve(argc, argv), run on a tiny scene; and the progress line of a run.
 
 #include "IO/CommandLine.h"
 #include "IO/ConfigFile.h"
 #include "IO/InputError.h"
+#include "IO/ProgressReporter.h"
 #include "IO/RestartFile.h"
 #include "IoTestSupport.h"
 
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <sstream>
 
 using namespace janssen;
 using janssen::testing::readLines;
@@ -254,4 +256,27 @@ TEST(SolveFromCommandLine, ARestartTakesItsConfigFromTheFileAndSetOverridesIt) {
     EXPECT_EQ(second.config().get<double>("time.max"), 0.02);         // from --set
     EXPECT_NEAR(second.time(), 0.02, 1e-12);
     EXPECT_EQ(second.step(), 2 * first.step());
+}
+
+TEST(Progress, ALogGetsAPlainLineEveryTenPercent) {
+    std::ostringstream log;
+    ProgressReporter progress(log, false, 0.0, 1.0);
+    for (int step = 1; step <= 1000; ++step) {
+        progress.update(1e-3 * step, static_cast<std::uint64_t>(step), 10);
+    }
+    progress.finish(1.0, 1000, 10);
+    const std::string text = log.str();
+    EXPECT_EQ(lineCount(text), 10u) << text;
+    EXPECT_EQ(text.rfind("progress: t = 0.1 s of 1 s (10%), ", 0), 0u) << text;
+    EXPECT_NE(text.find("progress: t = 1 s of 1 s (100%), "), std::string::npos) << text;
+    EXPECT_NE(text.find(" particle-steps/s, "), std::string::npos);
+    EXPECT_EQ(text.find('\r'), std::string::npos);
+}
+
+TEST(Progress, ATerminalGetsOneLineRedrawnInPlace) {
+    std::ostringstream terminal;
+    ProgressReporter progress(terminal, true, 0.0, 1.0);
+    progress.update(0.5, 1, 10); // too soon after the start to draw
+    progress.finish(0.5, 1, 10);
+    EXPECT_EQ(terminal.str(), "");
 }

@@ -109,8 +109,9 @@ TEST(Csv, TheFinalNameOnlyEverHoldsCompleteRows) {
     columns.addColumn("one", "", [] { return 1.0; });
     CsvTimeSeries series(directory.path() / "run.csv", columns.columns(), 10);
     clock.advance(series, 35);
-    // While the run goes on, rows go to run.csv.part; publish() copies them to run.csv.
-    EXPECT_FALSE(std::filesystem::exists(directory.path() / "run.csv"));
+    // While the run goes on, rows go to run.csv.part; the first row, and then every 2 s of
+    // wall-clock time, the complete rows are copied to run.csv, as publish() does.
+    EXPECT_GE(readLines(directory.path() / "run.csv").size(), 1u + 1u);
     series.publish();
     EXPECT_EQ(readLines(directory.path() / "run.csv").size(), 1u + 3u);
     EXPECT_TRUE(std::filesystem::exists(directory.path() / "run.csv.part"));

@@ -1,0 +1,141 @@
+// The force loops on several threads (OpenMP), giving the serial loops' result bit for bit.
+//
+// In the serial loops a particle's force is m g, then its contacts as the partner j of
+// lower-numbered particles (in increasing order of those), then its own row (increasing j), then
+// its walls (in wall order). Here every pair's force is first computed into a buffer (pairs write
+// only their own entry and spring, so rows can be split among threads), then each particle sums
+// its buffers in exactly that order. Floating-point addition is not associative, so the order is
+// what makes the result independent of the thread count.
+
+#include "Interactions/ContactKernels.h"
+#include "Interactions/InteractionHandler.h"
+
+#include <algorithm>
+
+namespace janssen {
+
+void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
+    // A transposed copy of the pair list: for each particle, the pairs in which it is the partner j,
+    // in increasing order of i (a counting sort, filled row by row).
+    incomingStart_.assign(particleCount + 1, 0);
+    for (std::uint32_t j : pairs_.partner) {
+        ++incomingStart_[j + 1];
+    }
+    for (std::size_t p = 0; p < particleCount; ++p) {
+        incomingStart_[p + 1] += incomingStart_[p];
+    }
+    incomingPair_.resize(pairs_.partner.size());
+    std::vector<std::uint32_t> fill(incomingStart_.begin(), incomingStart_.end() - 1);
+    for (std::size_t e = 0; e < pairs_.partner.size(); ++e) {
+        incomingPair_[fill[pairs_.partner[e]]++] = static_cast<std::uint32_t>(e);
+    }
+}
+
+template <bool Friction>
+void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
+                                                 const SpeciesHandler& species, const Vec3& gravity,
+                                                 double timeStep) {
+    const auto n = static_cast<std::int64_t>(particles.size());
+    pairForce_.resize(pairs_.size());
+    pairTouching_.resize(pairs_.size());
+    if constexpr (Friction) {
+        pairTorqueOnFirst_.resize(pairs_.size());
+        pairTorqueOnSecond_.resize(pairs_.size());
+    }
+    std::size_t largestWallList = 0;
+    for (const auto& list : wallLists_) {
+        largestWallList = std::max(largestWallList, list.particle.size());
+    }
+    wallContactForce_.resize(largestWallList);
+    wallContactTorque_.resize(largestWallList);
+    wallTouching_.resize(largestWallList);
+
+#pragma omp parallel num_threads(threads_)
+    {
+        // 1. Each pair's force into its own buffer entry.
+#pragma omp for schedule(static)
+        for (std::int64_t row = 0; row < n; ++row) {
+            const auto i = static_cast<std::uint32_t>(row);
+            for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+                const ContactForce contact = pairContactForce<Friction>(particles, i, pairs_.partner[e],
+                                                                        pairs_.spring[e], species, timeStep);
+                pairTouching_[e] = contact.touching;
+                pairForce_[e] = contact.force;
+                if constexpr (Friction) {
+                    pairTorqueOnFirst_[e] = contact.torqueOnFirst;
+                    pairTorqueOnSecond_[e] = contact.torqueOnSecond;
+                }
+            }
+        }
+        // 2. Each particle sums its pairs in the serial order. Pairs that do not touch hold zero
+        // and are skipped, as the serial loop skips them (adding +0 could turn a -0 into +0).
+#pragma omp for schedule(static)
+        for (std::int64_t row = 0; row < n; ++row) {
+            const auto p = static_cast<std::uint32_t>(row);
+            Vec3 force = particles.mass[p] * gravity;
+            Vec3 torque = Vec3::Zero();
+            for (std::uint32_t k = incomingStart_[p]; k < incomingStart_[p + 1]; ++k) {
+                const std::uint32_t e = incomingPair_[k];
+                if (pairTouching_[e]) {
+                    force -= pairForce_[e];
+                    if constexpr (Friction) {
+                        torque += pairTorqueOnSecond_[e];
+                    }
+                }
+            }
+            for (std::uint32_t e = pairs_.rowStart[p]; e < pairs_.rowStart[p + 1]; ++e) {
+                if (pairTouching_[e]) {
+                    force += pairForce_[e];
+                    if constexpr (Friction) {
+                        torque += pairTorqueOnFirst_[e];
+                    }
+                }
+            }
+            particles.force[p] = force;
+            particles.torque[p] = torque;
+        }
+        // 3. Walls, one after another; within a wall every particle appears once.
+        for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+            WallCandidateList& list = wallLists_[wi];
+            const auto candidates = static_cast<std::int64_t>(list.particle.size());
+#pragma omp for schedule(static)
+            for (std::int64_t k = 0; k < candidates; ++k) {
+                const std::uint32_t i = list.particle[k];
+                const ContactForce contact =
+                    wallContactForce<Friction>(particles, i, walls[wi], list.spring[k], species, timeStep);
+                wallTouching_[k] = contact.touching;
+                if (contact.touching) {
+                    particles.force[i] += contact.force;
+                    if constexpr (Friction) {
+                        particles.torque[i] += contact.torqueOnFirst;
+                    }
+                    wallContactForce_[k] = contact.force;
+                    wallContactTorque_[k] =
+                        (particles.position[i] - contact.armOfFirst * contact.normal - walls[wi].origin())
+                            .cross(contact.force);
+                }
+            }
+#pragma omp single
+            {
+                // The wall's total in candidate order, as the serial loop sums it.
+                Vec3 wallForce = Vec3::Zero();
+                Vec3 wallTorque = Vec3::Zero();
+                for (std::int64_t k = 0; k < candidates; ++k) {
+                    if (wallTouching_[k]) {
+                        wallForce -= wallContactForce_[k];
+                        wallTorque -= wallContactTorque_[k];
+                    }
+                }
+                walls[wi].resetForce();
+                walls[wi].addForce(wallForce, wallTorque);
+            }
+        }
+    }
+}
+
+template void InteractionHandler::computeForcesInParallel<true>(ParticleHandler&, WallHandler&,
+                                                                const SpeciesHandler&, const Vec3&, double);
+template void InteractionHandler::computeForcesInParallel<false>(ParticleHandler&, WallHandler&,
+                                                                 const SpeciesHandler&, const Vec3&, double);
+
+} // namespace janssen

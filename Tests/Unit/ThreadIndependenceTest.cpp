@@ -1,0 +1,71 @@
+// Results do not depend on the thread count: the same frictional scene (poured grains, walls, one
+// of them moving) run with 1 and 2 threads gives the same trajectory bit for bit.
+
+#include "DPMBase.h"
+#include "Particles/RandomInsertion.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+using namespace janssen;
+
+namespace {
+
+class Pour : public DPMBase {
+public:
+    explicit Pour(unsigned threads) { interactions().setThreadCount(threads); }
+    void setupInitialConditions() override {
+        LinearViscoelasticFrictionLaw::Parameters law;
+        law.contactTime = 1e-3;
+        law.restitution = 0.5;
+        law.slidingFriction = 0.5;
+        const auto grain = species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
+        law.slidingFriction = 0.3;
+        const auto wall = species().add({"wall", 0.0, LinearViscoelasticFrictionLaw(law)});
+        species().setPairLaw(grain, wall, LinearViscoelasticFrictionLaw(law));
+        walls().emplace<InfiniteWall>("base", wall, Vec3(0, 0, -1), Vec3(0, 0, 0));
+        walls().emplace<InfiniteWall>("x0", wall, Vec3(-1, 0, 0), Vec3(0, 0, 0));
+        walls()
+            .emplace<InfiniteWall>("x1", wall, Vec3(1, 0, 0), Vec3(0.03, 0, 0))
+            .setConstantVelocity(Vec3(0.05, 0, 0));
+        walls().emplace<InfiniteWall>("y0", wall, Vec3(0, -1, 0), Vec3(0, 0, 0));
+        walls().emplace<InfiniteWall>("y1", wall, Vec3(0, 1, 0), Vec3(0, 0.03, 0));
+        RandomInsertionSettings insertion;
+        insertion.count = 400;
+        insertion.species = grain;
+        random() = RandomGenerator(3);
+        insertRandomSpheres(particles(), {Vec3(0, 0, 0), Vec3(0.03, 0.03, 0.12)}, insertion, random());
+    }
+};
+
+bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+} // namespace
+
+TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameTrajectoryBitForBit) {
+    Pour serial(1), two(2);
+    for (int step = 0; step < 2000; ++step) {
+        serial.timeStep();
+        two.timeStep();
+    }
+    // The scene must have exercised friction, rebuilds and wall contacts for the check to mean much.
+    const auto stats = serial.contactStatistics();
+    EXPECT_GT(stats.particleContacts, 100u);
+    EXPECT_GT(stats.wallContacts, 20u);
+    EXPECT_GT(serial.interactions().rebuildCount(), 5u);
+    for (Pour* parallel : {&two}) {
+        EXPECT_TRUE(sameBits(serial.particles().position, parallel->particles().position));
+        EXPECT_TRUE(sameBits(serial.particles().velocity, parallel->particles().velocity));
+        EXPECT_TRUE(sameBits(serial.particles().angularVelocity, parallel->particles().angularVelocity));
+        EXPECT_TRUE(sameBits(serial.particles().force, parallel->particles().force));
+        for (std::size_t w = 0; w < serial.walls().size(); ++w) {
+            EXPECT_EQ(std::memcmp(serial.walls()[w].force().data(), parallel->walls()[w].force().data(),
+                                  sizeof(Vec3)),
+                      0)
+                << "wall " << w;
+        }
+    }
+}
