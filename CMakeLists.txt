@@ -47,6 +47,7 @@ if(JANSSEN_BUILD_TESTS)
     find_package(GTest REQUIRED)
     add_subdirectory(Tests/Unit)
     add_subdirectory(Tests/Regression)
+    add_subdirectory(Tests/Analysis)
 endif()
 
 if(JANSSEN_BUILD_BENCHMARKS)

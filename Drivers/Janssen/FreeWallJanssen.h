@@ -20,14 +20,6 @@ public:
     void declareConfig(ConfigSchema& schema) override {
         JanssenBed::declareConfig(schema);
         schema.setDefault("output.name", std::string("FreeWall"));
-        schema.addDouble("free_wall.mass_ratio", 0.25, "", "wall mass M_w / bed mass M_p (paper: 1/16 .. 1)",
-                         Range::positive());
-        schema.addDouble("free_wall.base_friction", 0.5, "", "Coulomb friction between the wall and the base",
-                         Range::nonNegative());
-        schema.addDouble("free_wall.rest_time", 0.05, "s",
-                         "the run ends once the released wall stood still this long", Range::positive());
-        schema.addDouble("free_wall.end_width", 0.25, "m", "the run ends when W reaches this",
-                         Range::positive());
     }
 
     InfiniteWall& makeMovingWall(SpeciesIndex wallSpecies, double w) override {

@@ -64,6 +64,23 @@ void JanssenBed::declareConfig(ConfigSchema& schema) {
                      "a settled-bed restart file to start from instead of pouring (written by any Janssen "
                      "driver as <output>/<name>_bed.restart)");
     schema.addBool("fill.save_bed", true, "write the settled bed to <output>/<name>_bed.restart");
+
+    // The stroke keys of both dynamic drivers live here too, so that one config file serves all
+    // three drivers (StaticBed ignores them, MovingWall reads [wall], FreeWall [free_wall]).
+    schema.addDouble("wall.velocity", 0.1, "m/s",
+                     "MovingWall: outward velocity v_w of the x = W wall (paper: 5e-4 .. 0.5)",
+                     Range::positive());
+    schema.addDouble("wall.end_width", 0.125, "m",
+                     "MovingWall: the stroke ends when W reaches this (paper: ~0.25)", Range::positive());
+    schema.addDouble("free_wall.mass_ratio", 0.25, "",
+                     "FreeWall: wall mass M_w / bed mass M_p (paper: 1/16 .. 1)", Range::positive());
+    schema.addDouble("free_wall.base_friction", 0.5, "",
+                     "FreeWall: Coulomb friction between the wall and the base", Range::nonNegative());
+    schema.addDouble("free_wall.rest_time", 0.05, "s",
+                     "FreeWall: the run ends once the released wall stood still this long",
+                     Range::positive());
+    schema.addDouble("free_wall.end_width", 0.25, "m", "FreeWall: the run ends when W reaches this",
+                     Range::positive());
 }
 
 void JanssenBed::setupInitialConditions() {

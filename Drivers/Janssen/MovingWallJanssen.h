@@ -17,10 +17,6 @@ public:
     void declareConfig(ConfigSchema& schema) override {
         JanssenBed::declareConfig(schema);
         schema.setDefault("output.name", std::string("MovingWall"));
-        schema.addDouble("wall.velocity", 0.1, "m/s",
-                         "outward velocity v_w of the x = W wall (paper: 5e-4 .. 0.5)", Range::positive());
-        schema.addDouble("wall.end_width", 0.125, "m", "the stroke ends when W reaches this (paper: ~0.25)",
-                         Range::positive());
     }
 
 protected:

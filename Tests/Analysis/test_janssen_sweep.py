@@ -1,7 +1,6 @@
 """Tools/janssen_sweep.py with a fake driver: commands, dependency order, skipping of complete
 cases, failures that block their dependents, products, JSON files, and refused sweep files. Also
-checks that every sweep file in Tools/sweeps parses and that fast-without-wall.ini is fast.ini
-without its [wall] section."""
+checks that every sweep file in Tools/sweeps parses and uses the drivers' fast.ini."""
 import configparser
 import json
 import os
@@ -237,23 +236,10 @@ def test_the_projects_sweep_files_parse(name, tmp_path):
         assert os.path.isfile(case.config), case.config
         driver = os.path.basename(case.driver)
         assert driver in ("StaticBed", "MovingWall", "FreeWall")
-        # StaticBed and FreeWall refuse wall.* keys, so their cases must not set them or read fast.ini
-        if driver != "MovingWall":
-            assert not any(key.startswith("wall.") for key, _ in case.overrides)
-            assert os.path.basename(case.config) == "fast-without-wall.ini"
+        # Every Janssen driver reads the same config files (the stroke keys are shared).
+        assert os.path.basename(case.config) == "fast.ini"
         for dependency in case.after:
             assert dependency in sweep.by_name()
-
-
-def test_fast_without_wall_is_fast_ini_less_its_wall_section():
-    def read(path):
-        parser = configparser.ConfigParser()
-        parser.read(path)
-        return {s: dict(parser[s]) for s in parser.sections()}
-
-    fast = read(os.path.join(REPOSITORY, "Drivers", "Janssen", "configs", "fast.ini"))
-    fast.pop("wall")
-    assert read(os.path.join(REPOSITORY, "Tools", "sweeps", "fast-without-wall.ini")) == fast
 
 
 def test_a_signal_stops_the_running_drivers_and_leaves_them_incomplete(fake):

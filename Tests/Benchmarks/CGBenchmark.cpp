@@ -4,7 +4,8 @@
 /// Z profile every 100 steps. With CG off no CG code runs at all: the time loop (DPMBase) does not
 /// know about CG, so "off" is the kernel exactly as it was before CG existed.
 ///
-/// Prints medians of repeated timings (std::chrono::steady_clock). Usage: cg-benchmark [grains].
+/// Prints medians of repeated timings (std::chrono::steady_clock). Usage: cgbenchmark [grains] (the target
+/// name CMake derives from CGBenchmark).
 
 #include "CG/CoarseGraining.h"
 #include "CG/StressProfiles.h"
