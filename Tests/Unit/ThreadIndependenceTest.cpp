@@ -47,7 +47,7 @@ bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameTrajectoryBitForBit) {
     Pour serial(1), two(2);
-    for (int step = 0; step < 2000; ++step) {
+    for (int step = 0; step < 6000; ++step) {
         serial.timeStep();
         two.timeStep();
     }
