@@ -60,7 +60,8 @@ def main():
     for path in args.csv:
         data, config = read_run(path)
         label = os.path.basename(os.path.dirname(os.path.abspath(path))) or os.path.basename(path)
-        weight = float(np.nanmean(data["F_base"] / data["F_base_over_weight"]))
+        valid = data["F_base_over_weight"] != 0
+        weight = float(np.mean(data["F_base"][valid] / data["F_base_over_weight"][valid]))
         stroke = data["phase"] == 1
         if stroke.any():
             axes.plot(data["W"][stroke], data["F_base"][stroke], lw=1.2, label=f"{label}")

@@ -13,4 +13,5 @@ output=output/main-job
 mkdir -p "$output"
 ./build/release/Drivers/Janssen/MovingWall --config Drivers/Janssen/configs/main-job.ini --output "$output" "$@"
 /usr/bin/python3 Tools/plot-janssen.py "$output/main-job.csv" -o "$output/main-job_F_base.png"
-echo "main job done: $output/main-job.csv, $output/main-job.pvd (ParaView), $output/main-job_F_base.png"
+/usr/bin/python3 Tools/janssen_fit.py "$output" --no-joint --csv "$output/main-job_fits.csv"
+echo "main job done: $output/main-job.csv, $output/main-job.pvd (ParaView), $output/main-job_F_base.png, $output/main-job_fits.csv"

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <vector>
 
 namespace po = boost::program_options;
@@ -35,7 +36,33 @@ struct BenchmarkSettings {
     std::string bedFile; ///< settled bed to reuse (written on the first run)
     unsigned threads = 1;
     double wallVelocity = 0.0; ///< > 0: the x = W wall moves out at this speed while timing
+    std::string lammpsData;    ///< write the settled bed as a LAMMPS data file and stop
 };
+
+/// The bed as a LAMMPS data file (atom_style sphere: id type diameter density x y z), so that
+/// Tests/Benchmarks/lammps runs the very same configuration.
+void writeLammpsData(const std::string& path, const ParticleHandler& particles, double width) {
+    std::FILE* out = std::fopen(path.c_str(), "w");
+    if (out == nullptr) {
+        throw std::runtime_error("cannot write '" + path + "'");
+    }
+    double top = 0.0;
+    for (const Vec3& x : particles.position) {
+        top = std::max(top, x.z());
+    }
+    std::fprintf(out, "JanssenDPM settled bed\n\n%zu atoms\n1 atom types\n\n", particles.size());
+    std::fprintf(out, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n0 %.17g zlo zhi\n\nAtoms # sphere\n\n", width, width,
+                 top + 0.01);
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        const double diameter = 2.0 * particles.radius[i];
+        const double density =
+            particles.mass[i] / (3.14159265358979323846 / 6.0 * diameter * diameter * diameter);
+        const Vec3& x = particles.position[i];
+        std::fprintf(out, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, diameter, density, x.x(), x.y(),
+                     x.z());
+    }
+    std::fclose(out);
+}
 
 class PaperBed : public DPMBase {
 public:
@@ -97,7 +124,9 @@ int main(int argc, char** argv) {
         "settled-bed-N<N>-tc<tc>.restart in the current directory)")(
         "threads", po::value(&settings.threads)->default_value(settings.threads),
         "OpenMP threads")("wall-velocity", po::value(&settings.wallVelocity)->default_value(0.0),
-                          "if > 0, the x = W wall moves outward at this speed [m/s] during the timed steps");
+                          "if > 0, the x = W wall moves outward at this speed [m/s] during the timed steps")(
+        "export-lammps", po::value(&settings.lammpsData),
+        "write the settled bed as a LAMMPS data file and exit");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -141,6 +170,11 @@ int main(int argc, char** argv) {
                     static_cast<double>(settleSteps * bed.particles().size()) / settleSeconds,
                     settings.bedFile.c_str());
         writeRestartFile(settings.bedFile, bed, "");
+    }
+    if (!settings.lammpsData.empty()) {
+        writeLammpsData(settings.lammpsData, bed.particles(), settings.width);
+        std::printf("wrote %s\n", settings.lammpsData.c_str());
+        return 0;
     }
     const double weight = bed.particles().totalMass() * 9.81;
     const auto stats = bed.contactStatistics();
