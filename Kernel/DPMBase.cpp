@@ -5,6 +5,7 @@
 #include "IO/StateDump.h"
 #include "Integration/VelocityVerlet.h"
 #include "Interactions/NumericalInstability.h"
+#include "Math/FloatingPoint.h"
 
 #include <cmath>
 #include <iostream>
@@ -156,6 +157,7 @@ void DPMBase::timeStep() {
     if (!initialized_) {
         initialize();
     }
+    flushSubnormalsToZero();
     actionsBeforeTimeStep();
     const double half = 0.5 * timeStep_;
     kick(half);

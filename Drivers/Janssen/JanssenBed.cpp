@@ -1,5 +1,6 @@
 #include "JanssenBed.h"
 
+#include "CG/StressProfiles.h"
 #include "IO/RestartFile.h"
 #include "Particles/RandomInsertion.h"
 
@@ -64,6 +65,18 @@ void JanssenBed::declareConfig(ConfigSchema& schema) {
                      "a settled-bed restart file to start from instead of pouring (written by any Janssen "
                      "driver as <output>/<name>_bed.restart)");
     schema.addBool("fill.save_bed", true, "write the settled bed to <output>/<name>_bed.restart");
+
+    schema.addBool("cg.profiles", false,
+                   "write coarse-grained vertical profiles (sigma_xx, sigma_yy, sigma_zz, K = sigma_xx / "
+                   "sigma_zz in the bulk, wall traction ratio, packing fraction) as <name>_profile_<k>.csv, "
+                   "and <name>_settled_profile.csv when the bed has settled");
+    schema.addDouble("cg.interval", 0.05, "s", "time between profiles", Range::positive());
+    schema.addDouble("cg.width", 2.5e-3, "m",
+                     "width w of the Gaussian CG kernel (cut off at 3 w; d/2 is usual)", Range::positive());
+    schema.addInteger("cg.points", 200, "", "points of each profile along z", Range::atLeast(2));
+    schema.addDouble("cg.bulk_margin", 5e-3, "m",
+                     "the bulk profiles and K leave out this much next to each side wall",
+                     Range::nonNegative());
 
     // The stroke keys of both dynamic drivers live here too, so that one config file serves all
     // three drivers (StaticBed ignores them, MovingWall reads [wall], FreeWall [free_wall]).
@@ -256,7 +269,24 @@ double JanssenBed::bedTop() const {
     return top;
 }
 
+void JanssenBed::writeStressProfile(const std::string& path) const {
+    StressProfileSettings settings;
+    settings.container = {Vec3(0, 0, 0), Vec3(width(), depth_, std::max(bedTop(), 2.0 * diameter_))};
+    settings.function = GaussianFunction(config().get<double>("cg.width"));
+    settings.points = config().get<std::size_t>("cg.points");
+    settings.bulkMargin = config().get<double>("cg.bulk_margin");
+    writeCsv(measureStressProfile(*this, settings), path);
+}
+
 void JanssenBed::actionsAfterTimeStep() {
+    if (config().get<bool>("cg.profiles")) {
+        const auto every =
+            std::max<std::uint64_t>(1, std::llround(config().get<double>("cg.interval") / timeStepSize()));
+        if (step() % every == 0) {
+            const std::string file = name() + "_profile_" + std::to_string(step() / every) + ".csv";
+            writeStressProfile((std::filesystem::path(outputDirectory()) / file).string());
+        }
+    }
     if (phase_ == Phase::Filling) {
         fillingStep();
     } else if (phase_ == Phase::Stroke && !strokeStep()) {
@@ -271,6 +301,10 @@ void JanssenBed::fillingStep() {
     }
     settledTime_ = time();
     printForceBalance("settled");
+    if (config().get<bool>("cg.profiles")) {
+        writeStressProfile(
+            (std::filesystem::path(outputDirectory()) / (name() + "_settled_profile.csv")).string());
+    }
     if (!bedLoaded_ && config().get<bool>("fill.save_bed")) {
         const auto path = std::filesystem::path(outputDirectory()) / (name() + "_bed.restart");
         writeRestartFile(path.string(), *this, config().toIni());

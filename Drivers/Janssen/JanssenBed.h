@@ -57,6 +57,9 @@ protected:
     virtual bool strokeStep() { return false; }
     /// Called once after the stroke.
     virtual void strokeFinished() {}
+    /// Writes the coarse-grained vertical profiles of the current state (Kernel/CG/StressProfiles.h)
+    /// over the bed's cross-section, from the base to its top.
+    void writeStressProfile(const std::string& path) const;
     /// Prints the force balance F_base + side-wall friction = M g of the current state.
     void printForceBalance(const std::string& when) const;
 

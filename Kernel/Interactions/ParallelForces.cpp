@@ -9,6 +9,7 @@
 
 #include "Interactions/ContactKernels.h"
 #include "Interactions/InteractionHandler.h"
+#include "Math/FloatingPoint.h"
 
 #include <algorithm>
 
@@ -52,7 +53,8 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 
 #pragma omp parallel num_threads(threads_)
     {
-        // 1. Each pair's force into its own buffer entry.
+        flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
+                                 // 1. Each pair's force into its own buffer entry.
 #pragma omp for schedule(static)
         for (std::int64_t row = 0; row < n; ++row) {
             const auto i = static_cast<std::uint32_t>(row);

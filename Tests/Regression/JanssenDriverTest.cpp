@@ -6,6 +6,7 @@
 #include "MovingWallJanssen.h"
 #include "StaticBedJanssen.h"
 
+#include <algorithm>
 #include <numeric>
 
 using namespace janssen;
@@ -111,4 +112,46 @@ TEST(JanssenStaticBed, ParticlesThatCannotFitAreAnError) {
     auto settings = fastSettings(300);
     settings.push_back("box.width=0.004");
     EXPECT_NE(runDriver(bed, freshDirectory("overfull"), settings), 0);
+}
+
+TEST(JanssenStaticBed, WritesCoarseGrainedProfilesWhenAsked) {
+    // With cg.profiles on, the settled bed's sigma_zz profile, at the lowest point that is a full
+    // kernel cutoff (3 w) above the base, times the base area, is within 15 % of F_base: between
+    // there and the base the walls carry only a thin layer's share of the weight (6 % of the bed).
+    StaticBedJanssen bed;
+    const auto directory = freshDirectory("cg-profiles");
+    auto settings = fastSettings(300);
+    settings.push_back("cg.profiles=true");
+    settings.push_back("cg.interval=10");
+    ASSERT_EQ(runDriver(bed, directory, settings), 0);
+    std::ifstream in(directory / "StaticBed_settled_profile.csv");
+    ASSERT_TRUE(in.good());
+    std::string line;
+    std::vector<std::string> header;
+    double sigmaAtCutoff = -1.0;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') {
+            continue;
+        }
+        std::stringstream row(line);
+        std::vector<std::string> cells;
+        for (std::string cell; std::getline(row, cell, ',');) {
+            cells.push_back(cell);
+        }
+        if (header.empty()) {
+            header = cells;
+            continue;
+        }
+        const auto column = [&](const std::string& name) {
+            const auto found = std::find(header.begin(), header.end(), name);
+            EXPECT_NE(found, header.end()) << name;
+            return std::stod(cells[static_cast<std::size_t>(found - header.begin())]);
+        };
+        if (sigmaAtCutoff < 0.0 && column("z") >= 3 * 2.5e-3) {
+            sigmaAtCutoff = column("sigma_zz");
+            EXPECT_GT(column("volumeFraction"), 0.3);
+        }
+    }
+    const double area = 0.025 * 0.025;
+    EXPECT_NEAR(sigmaAtCutoff * area / bed.baseForce(), 1.0, 0.15);
 }
