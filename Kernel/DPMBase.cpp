@@ -140,14 +140,14 @@ void DPMBase::resumeWithoutForceEvaluation(double timeStep) {
 }
 
 void DPMBase::kick(double halfTimeStep) {
-    kickParticles(particles_, halfTimeStep, rotation_);
+    kickParticles(particles_, halfTimeStep, rotation_, interactions_.threadCount());
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(halfTimeStep);
     }
 }
 
 void DPMBase::drift() {
-    driftParticles(particles_, timeStep_);
+    driftParticles(particles_, timeStep_, interactions_.threadCount());
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].drift(time_ + timeStep_, timeStep_);
     }

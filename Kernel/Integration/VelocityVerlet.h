@@ -9,9 +9,10 @@
 
 namespace janssen {
 
-/// v += h F / m, and (if rotation is on) omega += h T / I.
-void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotation);
+/// v += h F / m, and (if rotation is on) omega += h T / I, on `threads` OpenMP threads (each
+/// particle on its own, so the result does not depend on the thread count).
+void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotation, unsigned threads = 1);
 /// x += dt v.
-void driftParticles(ParticleHandler& particles, double timeStep);
+void driftParticles(ParticleHandler& particles, double timeStep, unsigned threads = 1);
 
 } // namespace janssen

@@ -28,8 +28,9 @@ struct ContactForce {
 /// The contact between particles i and j (n from j to i, contact point mid-overlap). Advances the
 /// tangential spring by dt, and zeroes it if the pair does not touch.
 template <bool Friction>
-inline ContactForce pairContactForce(const ParticleHandler& particles, std::uint32_t i, std::uint32_t j,
-                                     Vec3& spring, const SpeciesHandler& species, double timeStep) {
+[[gnu::always_inline]] inline ContactForce pairContactForce(const ParticleHandler& particles, std::uint32_t i,
+                                                            std::uint32_t j, Vec3& spring,
+                                                            const SpeciesHandler& species, double timeStep) {
     ContactForce contact;
     const Vec3 separation = particles.position[i] - particles.position[j];
     const double distanceSquared = separation.squaredNorm();
@@ -77,9 +78,9 @@ inline ContactForce pairContactForce(const ParticleHandler& particles, std::uint
 /// The contact between particle i and a planar wall (n from the wall to the particle, the wall's
 /// velocity in the relative velocity, the particle's mass as effective mass).
 template <bool Friction>
-inline ContactForce wallContactForce(const ParticleHandler& particles, std::uint32_t i,
-                                     const InfiniteWall& wall, Vec3& spring, const SpeciesHandler& species,
-                                     double timeStep) {
+[[gnu::always_inline]] inline ContactForce wallContactForce(const ParticleHandler& particles, std::uint32_t i,
+                                                            const InfiniteWall& wall, Vec3& spring,
+                                                            const SpeciesHandler& species, double timeStep) {
     ContactForce contact;
     const double radius = particles.radius[i];
     const double overlap = radius - wall.distance(particles.position[i]);

@@ -107,13 +107,24 @@ private:
     // torques on i and j, and for each particle the pairs in which it is the partner j.
     std::vector<Vec3> pairForce_;
     std::vector<std::uint8_t> pairTouching_;
-    std::vector<std::uint8_t> wallTouching_;
+
     std::vector<Vec3> pairTorqueOnFirst_;
     std::vector<Vec3> pairTorqueOnSecond_;
     std::vector<std::uint32_t> incomingStart_;
     std::vector<std::uint32_t> incomingPair_;
-    std::vector<Vec3> wallContactForce_;
-    std::vector<Vec3> wallContactTorque_;
+    struct WallContactBuffer {
+        std::vector<std::uint8_t> touching;
+        std::vector<Vec3> force;
+        std::vector<Vec3> torqueOnParticle;
+        std::vector<Vec3> torqueOnWall;
+        void resize(std::size_t n) {
+            touching.resize(n);
+            force.resize(n);
+            torqueOnParticle.resize(n);
+            torqueOnWall.resize(n);
+        }
+    };
+    std::vector<WallContactBuffer> wallBuffers_;
 
     double requestedSkin_ = 0.0;
     double skin_ = 0.0;

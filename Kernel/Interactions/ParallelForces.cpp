@@ -43,13 +43,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
         pairTorqueOnFirst_.resize(pairs_.size());
         pairTorqueOnSecond_.resize(pairs_.size());
     }
-    std::size_t largestWallList = 0;
-    for (const auto& list : wallLists_) {
-        largestWallList = std::max(largestWallList, list.particle.size());
-    }
-    wallContactForce_.resize(largestWallList);
-    wallContactTorque_.resize(largestWallList);
-    wallTouching_.resize(largestWallList);
+    wallBuffers_.resize(walls.size());
 
 #pragma omp parallel num_threads(threads_)
     {
@@ -96,42 +90,49 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
             particles.force[p] = force;
             particles.torque[p] = torque;
         }
-        // 3. Walls, one after another; within a wall every particle appears once.
-        for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+        // 3. Walls: each wall's contacts into its own buffers, a wall per thread at a time.
+#pragma omp for schedule(dynamic)
+        for (std::int64_t wall = 0; wall < static_cast<std::int64_t>(walls.size()); ++wall) {
+            const auto wi = static_cast<std::size_t>(wall);
             WallCandidateList& list = wallLists_[wi];
-            const auto candidates = static_cast<std::int64_t>(list.particle.size());
-#pragma omp for schedule(static)
-            for (std::int64_t k = 0; k < candidates; ++k) {
+            WallContactBuffer& buffer = wallBuffers_[wi];
+            buffer.resize(list.particle.size());
+            for (std::size_t k = 0; k < list.particle.size(); ++k) {
                 const std::uint32_t i = list.particle[k];
                 const ContactForce contact =
                     wallContactForce<Friction>(particles, i, walls[wi], list.spring[k], species, timeStep);
-                wallTouching_[k] = contact.touching;
+                buffer.touching[k] = contact.touching;
                 if (contact.touching) {
-                    particles.force[i] += contact.force;
-                    if constexpr (Friction) {
-                        particles.torque[i] += contact.torqueOnFirst;
-                    }
-                    wallContactForce_[k] = contact.force;
-                    wallContactTorque_[k] =
+                    buffer.force[k] = contact.force;
+                    buffer.torqueOnParticle[k] = contact.torqueOnFirst;
+                    buffer.torqueOnWall[k] =
                         (particles.position[i] - contact.armOfFirst * contact.normal - walls[wi].origin())
                             .cross(contact.force);
                 }
             }
-#pragma omp single
-            {
-                // The wall's total in candidate order, as the serial loop sums it.
-                Vec3 wallForce = Vec3::Zero();
-                Vec3 wallTorque = Vec3::Zero();
-                for (std::int64_t k = 0; k < candidates; ++k) {
-                    if (wallTouching_[k]) {
-                        wallForce -= wallContactForce_[k];
-                        wallTorque -= wallContactTorque_[k];
-                    }
-                }
-                walls[wi].resetForce();
-                walls[wi].addForce(wallForce, wallTorque);
-            }
         }
+    }
+    // 4. Wall forces onto the particles and the walls' totals, in the serial loop's order (walls in
+    // turn, candidates in turn): a short loop over the wall contacts only.
+    for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+        const WallCandidateList& list = wallLists_[wi];
+        const WallContactBuffer& buffer = wallBuffers_[wi];
+        Vec3 wallForce = Vec3::Zero();
+        Vec3 wallTorque = Vec3::Zero();
+        for (std::size_t k = 0; k < list.particle.size(); ++k) {
+            if (!buffer.touching[k]) {
+                continue;
+            }
+            const std::uint32_t i = list.particle[k];
+            particles.force[i] += buffer.force[k];
+            if constexpr (Friction) {
+                particles.torque[i] += buffer.torqueOnParticle[k];
+            }
+            wallForce -= buffer.force[k];
+            wallTorque -= buffer.torqueOnWall[k];
+        }
+        walls[wi].resetForce();
+        walls[wi].addForce(wallForce, wallTorque);
     }
 }
 
