@@ -16,3 +16,9 @@ if(CLANG_FORMAT)
              COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                      -P ${PROJECT_SOURCE_DIR}/Tools/check-format.cmake)
 endif()
+
+# The config-key reference in Documentation must be what the drivers' --help prints today.
+add_test(NAME config-reference-is-current
+         COMMAND ${CMAKE_COMMAND} -E env bash -c
+                 "bash '${PROJECT_SOURCE_DIR}/Tools/generate-config-reference.sh' '${PROJECT_BINARY_DIR}' \"$0\" && diff -u '${PROJECT_SOURCE_DIR}/Documentation/ConfigKeys.md' \"$0\""
+                 ${CMAKE_CURRENT_BINARY_DIR}/ConfigKeys.generated.md)
