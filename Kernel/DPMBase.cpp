@@ -164,6 +164,9 @@ void DPMBase::timeStep() {
     drift();
     time_ += timeStep_;
     ++step_;
+    if (sortInterval_ > 0 && step_ % sortInterval_ == 0) {
+        interactions_.sortParticlesByCell(particles_);
+    }
     interactions_.rebuildIfNeeded(particles_, walls_);
     interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
     kick(half);

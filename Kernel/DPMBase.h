@@ -120,6 +120,9 @@ public:
     /// Time between writeOutput calls [s]; <= 0 means only at the start.
     void setOutputInterval(double interval) { outputInterval_ = interval; }
     double outputInterval() const { return outputInterval_; }
+    /// Renumbers the particles by linked cell every `steps` steps (0 = never, the default), for
+    /// memory locality in large or multi-threaded runs. Particle indices then change during the run.
+    void setSortInterval(std::uint64_t steps) { sortInterval_ = steps; }
     /// Steps between blow-up checks of the overlaps (the NaN check runs every step).
     void setStabilityCheckInterval(std::uint64_t steps) { stabilityCheckInterval_ = steps; }
     /// Overlap / diameter above which the run is declared blown up (default 0.5).
@@ -196,6 +199,7 @@ private:
     double timeMax_ = 0.0;
     double outputInterval_ = 0.0;
     std::uint64_t stabilityCheckInterval_ = 1000;
+    std::uint64_t sortInterval_ = 0;
     double maxRelativeOverlap_ = 0.5;
     double overlapWarning_ = 0.1;
     bool overlapWarned_ = false;

@@ -25,6 +25,14 @@ void declareStandardKeys(ConfigSchema& schema) {
 
     schema.addInteger("random.seed", 5489, "", "seed of the random generator (insertion and the like)",
                       Range::nonNegative());
+    schema.addInteger("parallel.threads", 1, "",
+                      "OpenMP threads of the force loops; results are the same bit for bit for any count",
+                      Range::closed(1, 256));
+    schema.addInteger("parallel.sort_interval", 0, "steps",
+                      "renumber the particles by linked cell every this many steps (0 = never); needed for "
+                      "more than one thread to pay (Documentation/Performance.md); changes the trajectory "
+                      "(the order of force sums), not the physics",
+                      Range::nonNegative());
 }
 
 void applyStandardKeys(const Config& config, DPMBase& simulation) {
@@ -42,6 +50,8 @@ void applyStandardKeys(const Config& config, DPMBase& simulation) {
         simulation.setTimeStepFraction(config.get<double>("time.step_fraction"));
     }
     simulation.random() = RandomGenerator(config.get<std::uint64_t>("random.seed"));
+    simulation.interactions().setThreadCount(config.get<unsigned>("parallel.threads"));
+    simulation.setSortInterval(config.get<std::uint64_t>("parallel.sort_interval"));
 }
 
 OutputSettings OutputSettings::fromConfig(const Config& config) {

@@ -6,6 +6,7 @@
 ///     [time]   max, step, step_fraction
 ///     [output] name, csv_interval, vtk_interval, vtk_compress, restart_interval, progress
 ///     [random] seed
+///     [parallel] threads, sort_interval
 
 #include "IO/Config.h"
 

@@ -39,6 +39,33 @@ private:
 
 } // namespace
 
+void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
+    if (particles.empty()) {
+        return;
+    }
+    std::vector<StoredSpring> pairs = pairSprings();
+    std::vector<StoredSpring> wallContacts = wallSprings();
+    pairs.insert(pairs.end(), pendingPairSprings_.begin(), pendingPairSprings_.end());
+    wallContacts.insert(wallContacts.end(), pendingWallSprings_.begin(), pendingWallSprings_.end());
+
+    LinkedCellGrid grid;
+    grid.build(particles.position, 2.0 * particles.maxRadius() + std::max(skin_, 0.0) + 1e-12);
+    const std::vector<std::uint32_t> newToOld = grid.particlesByCell();
+    std::vector<std::uint32_t> oldToNew(newToOld.size());
+    for (std::size_t k = 0; k < newToOld.size(); ++k) {
+        oldToNew[newToOld[k]] = static_cast<std::uint32_t>(k);
+    }
+    particles.permute(newToOld);
+    for (StoredSpring& spring : pairs) {
+        spring.first = oldToNew[spring.first];
+        spring.second = oldToNew[spring.second];
+    }
+    for (StoredSpring& spring : wallContacts) {
+        spring.second = oldToNew[spring.second];
+    }
+    restoreSprings(std::move(pairs), std::move(wallContacts));
+}
+
 bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls) {
     bool stale =
         !valid_ || positionAtBuild_.size() != particles.size() || wallOffsetAtBuild_.size() != walls.size();

@@ -51,6 +51,11 @@ public:
     void setThreadCount(unsigned threads) { threads_ = threads > 0 ? threads : 1; }
     unsigned threadCount() const { return threads_; }
 
+    /// Renumbers the particles in the order of their linked cell (particles close in space become
+    /// close in memory, and each thread's index range a compact region), keeping every spring, and
+    /// marks the lists stale. The order is a function of the positions alone.
+    void sortParticlesByCell(ParticleHandler& particles);
+
     /// Marks the lists stale (particles were added, removed or moved by hand).
     void invalidate() { valid_ = false; }
     /// Rebuilds the lists if they are stale, a particle moved more than half the skin since the last
@@ -112,6 +117,7 @@ private:
     std::vector<Vec3> pairTorqueOnSecond_;
     std::vector<std::uint32_t> incomingStart_;
     std::vector<std::uint32_t> incomingPair_;
+    std::vector<std::uint32_t> incomingRow_; ///< the row i of each incoming pair
     struct WallContactBuffer {
         std::vector<std::uint8_t> touching;
         std::vector<Vec3> force;

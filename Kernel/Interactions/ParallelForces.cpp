@@ -13,6 +13,10 @@
 
 #include <algorithm>
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
 namespace janssen {
 
 void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
@@ -26,9 +30,14 @@ void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
         incomingStart_[p + 1] += incomingStart_[p];
     }
     incomingPair_.resize(pairs_.partner.size());
+    incomingRow_.resize(pairs_.partner.size());
     std::vector<std::uint32_t> fill(incomingStart_.begin(), incomingStart_.end() - 1);
-    for (std::size_t e = 0; e < pairs_.partner.size(); ++e) {
-        incomingPair_[fill[pairs_.partner[e]]++] = static_cast<std::uint32_t>(e);
+    for (std::size_t i = 0; i + 1 < pairs_.rowStart.size(); ++i) {
+        for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+            const std::uint32_t slot = fill[pairs_.partner[e]]++;
+            incomingPair_[slot] = e;
+            incomingRow_[slot] = static_cast<std::uint32_t>(i);
+        }
     }
 }
 
@@ -45,14 +54,33 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
     }
     wallBuffers_.resize(walls.size());
 
-#pragma omp parallel num_threads(threads_)
+    // Thread t owns the particles [first[t], first[t+1]). A pair whose partner j lies beyond the
+    // owner's range ("crossing") is computed first, into a buffer; then every thread sums its own
+    // particles in the serial order: crossing contributions from lower ranges (their rows i precede
+    // the whole range), then its rows one by one, computing the pairs inside its range directly and
+    // taking the crossing ones from the buffer.
+    const unsigned teams = threads_;
+    std::vector<std::int64_t> first(teams + 1);
+    for (unsigned t = 0; t <= teams; ++t) {
+        first[t] = n * static_cast<std::int64_t>(t) / static_cast<std::int64_t>(teams);
+    }
+#pragma omp parallel num_threads(teams)
     {
         flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
-                                 // 1. Each pair's force into its own buffer entry.
-#pragma omp for schedule(static)
-        for (std::int64_t row = 0; row < n; ++row) {
+#if defined(_OPENMP)
+        const auto team = static_cast<unsigned>(omp_get_thread_num());
+#else
+        const unsigned team = 0;
+#endif
+        const std::int64_t begin = first[team];
+        const std::int64_t end = first[team + 1];
+        // 1. The crossing pairs of this range's rows.
+        for (std::int64_t row = begin; row < end; ++row) {
             const auto i = static_cast<std::uint32_t>(row);
             for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+                if (pairs_.partner[e] < end) {
+                    continue;
+                }
                 const ContactForce contact = pairContactForce<Friction>(particles, i, pairs_.partner[e],
                                                                         pairs_.spring[e], species, timeStep);
                 pairTouching_[e] = contact.touching;
@@ -63,14 +91,14 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                 }
             }
         }
-        // 2. Each particle sums its pairs in the serial order. Pairs that do not touch hold zero
-        // and are skipped, as the serial loop skips them (adding +0 could turn a -0 into +0).
-#pragma omp for schedule(static)
-        for (std::int64_t row = 0; row < n; ++row) {
+#pragma omp barrier
+        // 2. Gravity, the crossing contributions from lower ranges, then the rows in order.
+        for (std::int64_t row = begin; row < end; ++row) {
             const auto p = static_cast<std::uint32_t>(row);
             Vec3 force = particles.mass[p] * gravity;
             Vec3 torque = Vec3::Zero();
-            for (std::uint32_t k = incomingStart_[p]; k < incomingStart_[p + 1]; ++k) {
+            for (std::uint32_t k = incomingStart_[p]; k < incomingStart_[p + 1] && incomingRow_[k] < begin;
+                 ++k) {
                 const std::uint32_t e = incomingPair_[k];
                 if (pairTouching_[e]) {
                     force -= pairForce_[e];
@@ -79,16 +107,36 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                     }
                 }
             }
-            for (std::uint32_t e = pairs_.rowStart[p]; e < pairs_.rowStart[p + 1]; ++e) {
-                if (pairTouching_[e]) {
-                    force += pairForce_[e];
-                    if constexpr (Friction) {
-                        torque += pairTorqueOnFirst_[e];
-                    }
-                }
-            }
             particles.force[p] = force;
             particles.torque[p] = torque;
+        }
+        Vec3* f = particles.force.data();
+        Vec3* t = particles.torque.data();
+        for (std::int64_t row = begin; row < end; ++row) {
+            const auto i = static_cast<std::uint32_t>(row);
+            for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
+                const std::uint32_t j = pairs_.partner[e];
+                if (j >= end) {
+                    if (pairTouching_[e]) {
+                        f[i] += pairForce_[e];
+                        if constexpr (Friction) {
+                            t[i] += pairTorqueOnFirst_[e];
+                        }
+                    }
+                    continue;
+                }
+                const ContactForce contact =
+                    pairContactForce<Friction>(particles, i, j, pairs_.spring[e], species, timeStep);
+                if (!contact.touching) {
+                    continue;
+                }
+                f[i] += contact.force;
+                f[j] -= contact.force;
+                if constexpr (Friction) {
+                    t[i] += contact.torqueOnFirst;
+                    t[j] += contact.torqueOnSecond;
+                }
+            }
         }
         // 3. Walls: each wall's contacts into its own buffers, a wall per thread at a time.
 #pragma omp for schedule(dynamic)

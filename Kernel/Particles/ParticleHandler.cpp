@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace janssen {
 
@@ -57,6 +58,31 @@ void ParticleHandler::reserve(std::size_t n) {
         array->reserve(n);
     }
     species.reserve(n);
+}
+
+namespace {
+template <class T>
+void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& newToOld) {
+    std::vector<T> reordered(values.size());
+    for (std::size_t k = 0; k < newToOld.size(); ++k) {
+        reordered[k] = values[newToOld[k]];
+    }
+    values.swap(reordered);
+}
+} // namespace
+
+void ParticleHandler::permute(const std::vector<std::uint32_t>& newToOld) {
+    if (newToOld.size() != size()) {
+        throw std::invalid_argument("permute: the permutation has " + std::to_string(newToOld.size()) +
+                                    " entries for " + std::to_string(size()) + " particles");
+    }
+    for (auto* array : {&position, &velocity, &angularVelocity, &force, &torque}) {
+        reorder(*array, newToOld);
+    }
+    for (auto* array : {&radius, &mass, &inverseMass, &inverseInertia}) {
+        reorder(*array, newToOld);
+    }
+    reorder(species, newToOld);
 }
 
 double ParticleHandler::totalMass() const {

@@ -26,6 +26,9 @@ public:
     void clear();
     void reserve(std::size_t n);
 
+    /// Reorders the particles: the particle now at index k is the one that was at newToOld[k].
+    void permute(const std::vector<std::uint32_t>& newToOld);
+
     double totalMass() const;
     double maxRadius() const;
     double minRadius() const;

@@ -35,8 +35,9 @@ struct BenchmarkSettings {
     std::uint64_t seed = 1;
     std::string bedFile; ///< settled bed to reuse (written on the first run)
     unsigned threads = 1;
-    double wallVelocity = 0.0; ///< > 0: the x = W wall moves out at this speed while timing
-    std::string lammpsData;    ///< write the settled bed as a LAMMPS data file and stop
+    double wallVelocity = 0.0;      ///< > 0: the x = W wall moves out at this speed while timing
+    std::string lammpsData;         ///< write the settled bed as a LAMMPS data file and stop
+    std::uint64_t sortInterval = 0; ///< renumber the particles by cell every this many steps
 };
 
 /// The bed as a LAMMPS data file (atom_style sphere: id type diameter density x y z), so that
@@ -125,6 +126,8 @@ int main(int argc, char** argv) {
         "threads", po::value(&settings.threads)->default_value(settings.threads),
         "OpenMP threads")("wall-velocity", po::value(&settings.wallVelocity)->default_value(0.0),
                           "if > 0, the x = W wall moves outward at this speed [m/s] during the timed steps")(
+        "sort-interval", po::value(&settings.sortInterval)->default_value(0),
+        "renumber the particles by linked cell every this many steps (0 = never; also once before timing)")(
         "export-lammps", po::value(&settings.lammpsData),
         "write the settled bed as a LAMMPS data file and exit");
     po::variables_map arguments;
@@ -183,6 +186,11 @@ int main(int argc, char** argv) {
         "F_base/Mg = %.4f, threads %u\n",
         bed.particles().size(), bed.timeStepSize(), bed.particles().kineticEnergy(), stats.particleContacts,
         stats.wallContacts, stats.maxRelativeOverlap, -bed.walls()[0].force().z() / weight, settings.threads);
+    if (settings.sortInterval > 0) {
+        bed.setSortInterval(settings.sortInterval);
+        bed.interactions().sortParticlesByCell(bed.particles());
+        bed.refreshForces();
+    }
     if (settings.wallVelocity > 0.0) {
         bed.walls()[2].setConstantVelocity(Vec3(settings.wallVelocity, 0, 0), bed.time());
         std::printf("moving wall: x = W moves out at %.3g m/s while timing\n", settings.wallVelocity);

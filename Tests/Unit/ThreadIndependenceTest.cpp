@@ -14,7 +14,10 @@ namespace {
 
 class Pour : public DPMBase {
 public:
-    explicit Pour(unsigned threads) { interactions().setThreadCount(threads); }
+    explicit Pour(unsigned threads, std::uint64_t sortInterval = 0) {
+        interactions().setThreadCount(threads);
+        setSortInterval(sortInterval);
+    }
     void setupInitialConditions() override {
         LinearViscoelasticFrictionLaw::Parameters law;
         law.contactTime = 1e-3;
@@ -68,4 +71,24 @@ TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameTrajectoryBitForBit) {
                 << "wall " << w;
         }
     }
+}
+
+TEST(ThreadIndependence, SortingByCellKeepsTheRunIndependentOfTheThreadCount) {
+    // Renumbering the particles every 500 steps changes the order of the force sums, so the run
+    // differs from an unsorted one, but 1 and 2 threads still agree bit for bit, and the physics
+    // is intact: the same number of grains, the same total mass.
+    Pour serial(1, 500), two(2, 500);
+    for (int step = 0; step < 6000; ++step) {
+        serial.timeStep();
+        two.timeStep();
+    }
+    EXPECT_GT(serial.contactStatistics().particleContacts, 100u);
+    EXPECT_TRUE(sameBits(serial.particles().position, two.particles().position));
+    EXPECT_TRUE(sameBits(serial.particles().velocity, two.particles().velocity));
+    EXPECT_TRUE(sameBits(serial.particles().angularVelocity, two.particles().angularVelocity));
+    Pour unsorted(1);
+    EXPECT_EQ(unsorted.particles().size(), 0u); // not yet set up
+    unsorted.initialize();
+    EXPECT_EQ(serial.particles().size(), unsorted.particles().size());
+    EXPECT_NEAR(serial.particles().totalMass(), unsorted.particles().totalMass(), 1e-15);
 }
