@@ -254,11 +254,13 @@ def _read_config(csv_path):
     return config
 
 
-def run_kind(config):
-    """Which driver wrote the run, from the sections of its resolved config."""
-    if config.has_section("free_wall"):
+def run_kind(table):
+    """Which driver wrote the run, from its CSV: every Janssen driver reads the same config keys, so
+    the config cannot tell. FreeWall writes its wall's velocity; a run with stroke rows (phase 1)
+    moved its wall; anything else is a static bed."""
+    if "wall_velocity" in table:
         return "free-wall"
-    if config.has_option("wall", "velocity"):
+    if np.any(table["phase"] == 1):
         return "moving-wall"
     return "static"
 
@@ -320,11 +322,11 @@ def load_run(csv_path, bin_width=None, name=None):
     if ratios.size == 0:
         raise JanssenInputError(f"'{csv_path}' never has a load on the base, so the bed's weight is unknown")
     weight = float(np.median(ratios))
-    kind = run_kind(config)
+    kind = run_kind(table)
     if kind == "static":
         if table["phase"][-1] == 0:
-            print(f"warning: '{csv_path}' ends while still filling (phase 0): is the run complete?",
-                  file=sys.stderr)
+            raise JanssenInputError(f"'{csv_path}' has no stroke rows (phase == 1) and ends while still "
+                                    "filling (phase 0): the run did not finish")
         chosen = _static_rest_rows(table, config)
         start = chosen  # the bed's own height defines H0 at its own width
     else:

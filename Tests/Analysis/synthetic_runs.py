@@ -35,6 +35,9 @@ def write_run(folder, kind="moving-wall", model="classical", kappa=0.225, noise=
                           phase))
     if kind == "static":
         lines[-1] = lines[-1].rsplit(",", 1)[0] + ",0.04"  # the last row reaches the Done phase
+    if kind == "free-wall":
+        # FreeWall's own column, by which the tools recognise its runs.
+        lines = [lines[0] + ",wall_velocity"] + [line + ",0" for line in lines[1:]]
     with open(os.path.join(folder, name + ".csv"), "w") as stream:
         stream.write("\n".join(lines) + "\n")
     sections = {
@@ -45,10 +48,9 @@ def write_run(folder, kind="moving-wall", model="classical", kappa=0.225, noise=
         "species": {"contact_time": 1e-4, "restitution": 0.8, "friction": 0.5, "wall_friction": wall_friction},
         "fill": {"protocol": "drop", "rest_time": 0.05, "bed_file": ""},
     }
-    if kind == "moving-wall":
-        sections["wall"] = {"velocity": velocity, "end_width": end_width}
-    if kind == "free-wall":
-        sections["free_wall"] = {"mass_ratio": mass_ratio, "base_friction": 0.5, "end_width": end_width}
+    # Every Janssen driver writes both stroke sections (they share their keys).
+    sections["wall"] = {"velocity": velocity, "end_width": end_width}
+    sections["free_wall"] = {"mass_ratio": mass_ratio, "base_friction": 0.5, "end_width": end_width}
     with open(os.path.join(folder, name + ".resolved.ini"), "w") as stream:
         stream.write("; synthetic run written by Tests/Analysis/synthetic_runs.py\n")
         for section, values in sections.items():
