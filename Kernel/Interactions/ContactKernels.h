@@ -75,6 +75,25 @@ template <bool Friction>
     return contact;
 }
 
+/// Computes the contact of pair (i, j) and adds it to both partners: +force and its torque to i,
+/// -force and its torque to j. The serial and the parallel loops both call this, so they add the
+/// same terms in the same order.
+template <bool Friction>
+[[gnu::always_inline]] inline void addPairContact(ParticleHandler& particles, std::uint32_t i,
+                                                  std::uint32_t j, Vec3& spring,
+                                                  const SpeciesHandler& species, double timeStep) {
+    const ContactForce contact = pairContactForce<Friction>(particles, i, j, spring, species, timeStep);
+    if (!contact.touching) {
+        return;
+    }
+    particles.force[i] += contact.force;
+    particles.force[j] -= contact.force;
+    if constexpr (Friction) {
+        particles.torque[i] += contact.torqueOnFirst;
+        particles.torque[j] += contact.torqueOnSecond;
+    }
+}
+
 /// The contact between particle i and a planar wall (n from the wall to the particle, the wall's
 /// velocity in the relative velocity, the particle's mass as effective mass).
 template <bool Friction>

@@ -212,23 +212,10 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
 template <bool Friction>
 void InteractionHandler::computePairForces(ParticleHandler& particles, const SpeciesHandler& species,
                                            double timeStep) {
-    Vec3* f = particles.force.data();
-    Vec3* t = particles.torque.data();
     const std::size_t n = particles.size();
     for (std::uint32_t i = 0; i < n; ++i) {
         for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
-            const std::uint32_t j = pairs_.partner[e];
-            const ContactForce contact =
-                pairContactForce<Friction>(particles, i, j, pairs_.spring[e], species, timeStep);
-            if (!contact.touching) {
-                continue;
-            }
-            f[i] += contact.force;
-            f[j] -= contact.force;
-            if constexpr (Friction) {
-                t[i] += contact.torqueOnFirst;
-                t[j] += contact.torqueOnSecond;
-            }
+            addPairContact<Friction>(particles, i, pairs_.partner[e], pairs_.spring[e], species, timeStep);
         }
     }
 }

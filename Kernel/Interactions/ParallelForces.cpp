@@ -125,17 +125,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                     }
                     continue;
                 }
-                const ContactForce contact =
-                    pairContactForce<Friction>(particles, i, j, pairs_.spring[e], species, timeStep);
-                if (!contact.touching) {
-                    continue;
-                }
-                f[i] += contact.force;
-                f[j] -= contact.force;
-                if constexpr (Friction) {
-                    t[i] += contact.torqueOnFirst;
-                    t[j] += contact.torqueOnSecond;
-                }
+                addPairContact<Friction>(particles, i, j, pairs_.spring[e], species, timeStep);
             }
         }
         // 3. Walls: each wall's contacts into its own buffers, a wall per thread at a time.
