@@ -1,6 +1,6 @@
 # Tests of the Janssen drivers: physical checks on small beds and a regression test against stored
 # reference data (see data/README.md for how to regenerate it).
-add_executable(janssen-tests JanssenDriverTest.cpp JanssenRegressionTest.cpp)
+add_executable(janssen-tests JanssenDriverTest.cpp JanssenRegressionTest.cpp JanssenExtremesTest.cpp)
 target_link_libraries(janssen-tests PRIVATE JanssenBed janssen_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(janssen-tests PRIVATE JANSSEN_REGRESSION_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(JANSSEN_NATIVE)

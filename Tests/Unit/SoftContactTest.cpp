@@ -1,0 +1,78 @@
+// Contacts far too soft for their load: overlaps above 10 % of a diameter are warned about, with
+// the largest overlap named; overlaps above half a diameter stop the run (exit code 3).
+
+#include "DPMBase.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+using namespace janssen;
+
+namespace {
+/// A column of `count` grains of 5 mm on a base, with contact time tc: the lowest contact carries
+/// the whole column's weight, so its overlap grows like count x g tc^2 / pi^2.
+class SoftColumn : public DPMBase {
+public:
+    SoftColumn(double contactTime, int count) : contactTime_(contactTime), count_(count) {}
+    void setupInitialConditions() override {
+        LinearViscoelasticFrictionLaw::Parameters law;
+        law.contactTime = contactTime_;
+        law.restitution = 0.5;
+        law.slidingFriction = 0.0;
+        const auto grain = species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
+        walls().emplace<InfiniteWall>("base", grain, Vec3(0, 0, -1), Vec3(0, 0, 0));
+        for (int k = 0; k < count_; ++k) {
+            particles().add(Vec3(0, 0, 2.5e-3 + 5e-3 * k), 2.5e-3, grain, 2500.0);
+        }
+        setStabilityCheckInterval(10);
+        setOutputDirectory(std::filesystem::temp_directory_path().string());
+        setName("soft-column-test");
+    }
+
+private:
+    double contactTime_;
+    int count_;
+};
+} // namespace
+
+TEST(SoftContacts, OverlapsAboveTenPercentOfADiameterAreWarnedAbout) {
+    // 10 grains, tc = 0.02 s: the bottom overlap settles near 10 x 9.81 x 0.02^2 / (pi^2 + ln^2 0.5)
+    // = 3.8 mm per 5 mm (m_ij = m/2 between grains, m at the base), far above 10 %.
+    SoftColumn column(0.02, 10);
+    column.setTimeMax(0.3);
+    ::testing::internal::CaptureStderr();
+    const int status = column.solve();
+    const std::string messages = ::testing::internal::GetCapturedStderr();
+    EXPECT_NE(messages.find("largest overlap"), std::string::npos) << messages;
+    EXPECT_NE(status, 0) << "an overlap this large must also stop the run";
+}
+
+TEST(SoftContacts, ModerateOverlapsRunWithoutWarning) {
+    // 10 grains, tc = 1e-3 s: the largest overlap is about 1e-5 m, 0.2 % of a diameter.
+    SoftColumn column(1e-3, 10);
+    column.setTimeMax(0.1);
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(column.solve(), 0);
+    const std::string messages = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(messages.find("largest overlap"), std::string::npos) << messages;
+    EXPECT_LT(column.contactStatistics().maxRelativeOverlap, 0.01);
+}
+
+TEST(SoftContacts, SomewhatSoftContactsWarnButRun) {
+    // 10 grains, tc = 5e-3 s: the base contact carries the column, 10 m g, with k = m (pi^2 +
+    // ln^2 0.5) / tc^2, so its static overlap is 10 g tc^2 / 10.35 = 0.24 mm = 4.7 % of d; while the
+    // column first lands the overlaps reach 0.12 d (measured): warned, not stopped.
+    SoftColumn column(5e-3, 10);
+    column.setTimeMax(0.3);
+    ::testing::internal::CaptureStderr();
+    const int status = column.solve();
+    const std::string messages = ::testing::internal::GetCapturedStderr();
+    const double largest = column.contactStatistics().maxRelativeOverlap;
+    std::printf("[ measured ] largest overlap %.4f of d\n", largest);
+    EXPECT_GT(largest, 0.1);
+    EXPECT_NE(messages.find("largest overlap"), std::string::npos) << messages;
+    EXPECT_EQ(status, 0) << messages;
+    EXPECT_LT(largest, 0.5);
+}
