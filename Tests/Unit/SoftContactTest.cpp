@@ -61,9 +61,9 @@ TEST(SoftContacts, ModerateOverlapsRunWithoutWarning) {
 }
 
 TEST(SoftContacts, SomewhatSoftContactsWarnButRun) {
-    // 10 grains, tc = 5e-3 s: the base contact carries the column, 10 m g, with k = m (pi^2 +
-    // ln^2 0.5) / tc^2, so its static overlap is 10 g tc^2 / 10.35 = 0.24 mm = 4.7 % of d; while the
-    // column first lands the overlaps reach 0.12 d (measured): warned, not stopped.
+    // 10 grains, tc = 5e-3 s: the static springs alone give 4.7 % of d at the base (10 m g on
+    // k = m (pi^2 + ln^2 0.5) / tc^2) and 8.5 % between the two lowest grains (9 m g on k(m/2));
+    // measured at t = 0.3 s: 0.12 d, so the column still rings. Above 0.1 d: warned, not stopped.
     SoftColumn column(5e-3, 10);
     column.setTimeMax(0.3);
     ::testing::internal::CaptureStderr();
