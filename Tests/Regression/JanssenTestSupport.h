@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -67,9 +69,11 @@ inline std::map<std::string, std::vector<double>> readCsv(const std::filesystem:
     return columns;
 }
 
-/// A fresh temporary folder for one test.
+/// A fresh temporary folder for one test, private to this process (CTest runs the test cases of
+/// one executable as parallel processes, which must not share folders).
 inline std::filesystem::path freshDirectory(const std::string& name) {
-    const auto path = std::filesystem::temp_directory_path() / ("janssen-test-" + name);
+    const auto path =
+        std::filesystem::temp_directory_path() / ("janssen-test-" + std::to_string(::getpid()) + "-" + name);
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
     return path;
