@@ -279,9 +279,15 @@ void JanssenBed::writeStressProfile(const std::string& path) const {
 }
 
 void JanssenBed::actionsAfterTimeStep() {
-    if (config().get<bool>("cg.profiles")) {
-        const auto every =
-            std::max<std::uint64_t>(1, std::llround(config().get<double>("cg.interval") / timeStepSize()));
+    if (!profileEvery_) {
+        // Read once: this hook runs every step.
+        profileEvery_ = config().get<bool>("cg.profiles")
+                            ? std::max<std::uint64_t>(
+                                  1, std::llround(config().get<double>("cg.interval") / timeStepSize()))
+                            : 0;
+    }
+    if (*profileEvery_ > 0) {
+        const std::uint64_t every = *profileEvery_;
         if (step() % every == 0) {
             const std::string file = name() + "_profile_" + std::to_string(step() / every) + ".csv";
             writeStressProfile((std::filesystem::path(outputDirectory()) / file).string());

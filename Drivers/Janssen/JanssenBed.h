@@ -94,6 +94,7 @@ private:
     std::optional<double> restSince_;
     std::optional<double> settledTime_;
     bool bedLoaded_ = false;
+    std::optional<std::uint64_t> profileEvery_; ///< steps between CG profiles, 0 = none
 };
 
 } // namespace janssen

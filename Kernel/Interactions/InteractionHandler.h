@@ -118,6 +118,7 @@ private:
     std::vector<std::uint32_t> incomingStart_;
     std::vector<std::uint32_t> incomingPair_;
     std::vector<std::uint32_t> incomingRow_; ///< the row i of each incoming pair
+    std::vector<std::int64_t> rangeStart_;   ///< first particle of each thread's range
     struct WallContactBuffer {
         std::vector<std::uint8_t> touching;
         std::vector<Vec3> force;
@@ -157,7 +158,20 @@ void InteractionHandler::forEachContact(const ParticleHandler& particles, const 
         return friction ? kernel.template operator()<true>(spring)
                         : kernel.template operator()<false>(spring);
     };
-    ContactView view;
+    auto report = [&](const ContactForce& contact, std::uint32_t i, std::uint32_t second, bool isWall) {
+        if (!contact.touching) {
+            return;
+        }
+        ContactView view;
+        view.first = i;
+        view.second = second;
+        view.isWallContact = isWall;
+        view.normal = contact.normal;
+        view.overlap = contact.overlap;
+        view.contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
+        view.force = contact.force;
+        visit(static_cast<const ContactView&>(view));
+    };
     for (std::uint32_t i = 0; i + 1 < pairs_.rowStart.size(); ++i) {
         for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
             const std::uint32_t j = pairs_.partner[e];
@@ -166,17 +180,7 @@ void InteractionHandler::forEachContact(const ParticleHandler& particles, const 
                     return pairContactForce<Friction>(particles, i, j, spring, species, 0.0);
                 },
                 pairs_.spring[e]);
-            if (!contact.touching) {
-                continue;
-            }
-            view.first = i;
-            view.second = j;
-            view.isWallContact = false;
-            view.normal = contact.normal;
-            view.overlap = contact.overlap;
-            view.contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
-            view.force = contact.force;
-            visit(static_cast<const ContactView&>(view));
+            report(contact, i, j, false);
         }
     }
     for (std::size_t w = 0; w < walls.size() && w < wallLists_.size(); ++w) {
@@ -188,17 +192,7 @@ void InteractionHandler::forEachContact(const ParticleHandler& particles, const 
                     return wallContactForce<Friction>(particles, i, walls[w], spring, species, 0.0);
                 },
                 list.spring[c]);
-            if (!contact.touching) {
-                continue;
-            }
-            view.first = i;
-            view.second = static_cast<std::uint32_t>(w);
-            view.isWallContact = true;
-            view.normal = contact.normal;
-            view.overlap = contact.overlap;
-            view.contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
-            view.force = contact.force;
-            visit(static_cast<const ContactView&>(view));
+            report(contact, i, static_cast<std::uint32_t>(w), true);
         }
     }
 }

@@ -60,7 +60,8 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
     // the whole range), then its rows one by one, computing the pairs inside its range directly and
     // taking the crossing ones from the buffer.
     const unsigned teams = threads_;
-    std::vector<std::int64_t> first(teams + 1);
+    std::vector<std::int64_t>& first = rangeStart_;
+    first.resize(teams + 1);
     for (unsigned t = 0; t <= teams; ++t) {
         first[t] = n * static_cast<std::int64_t>(t) / static_cast<std::int64_t>(teams);
     }
