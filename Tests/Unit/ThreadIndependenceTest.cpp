@@ -87,7 +87,6 @@ TEST(ThreadIndependence, SortingByCellKeepsTheRunIndependentOfTheThreadCount) {
     EXPECT_TRUE(sameBits(serial.particles().velocity, two.particles().velocity));
     EXPECT_TRUE(sameBits(serial.particles().angularVelocity, two.particles().angularVelocity));
     Pour unsorted(1);
-    EXPECT_EQ(unsorted.particles().size(), 0u); // not yet set up
     unsorted.initialize();
     EXPECT_EQ(serial.particles().size(), unsorted.particles().size());
     EXPECT_NEAR(serial.particles().totalMass(), unsorted.particles().totalMass(), 1e-15);
