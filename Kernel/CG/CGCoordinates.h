@@ -10,6 +10,7 @@
 
 namespace janssen {
 
+/// The directions a CG field resolves; along the others it is averaged over the CG domain.
 enum class CGCoordinates { O, X, Y, Z, XY, XZ, YZ, XYZ };
 
 /// resolved[k] is true when direction k (0 = x, 1 = y, 2 = z) is resolved.
@@ -41,6 +42,7 @@ constexpr int resolvedDimensionCount(CGCoordinates coordinates) {
     return int{resolved[0]} + int{resolved[1]} + int{resolved[2]};
 }
 
+/// The enumerator's name ("O", "X", ..., "XYZ"), for file headers and messages.
 constexpr std::string_view coordinatesName(CGCoordinates coordinates) {
     switch (coordinates) {
     case CGCoordinates::O:

@@ -12,20 +12,28 @@
 
 namespace janssen {
 
+/// Coarse-grained fields on a CGGrid, at one time or averaged over several (what CoarseGraining::evaluate
+/// returns).
 struct CGFieldGrid {
+    /// Zero fields at every point of `grid_`; `function_` describes the kernel used.
     explicit CGFieldGrid(CGGrid grid_, std::string function_ = {})
         : grid(std::move(grid_)), fields(grid.size()), function(std::move(function_)) {}
 
+    /// The points the fields are given at.
     CGGrid grid;
     std::vector<CGFields> fields; ///< one per grid point, in the grid's numbering
     std::string function;         ///< the kernel's description, for file headers
     double time = 0.0;            ///< the snapshot's time, or the weighted mean time of an average
     double firstTime = 0.0;       ///< the earliest and latest sample in an average
+    /// The latest sample in an average (see firstTime).
     double lastTime = 0.0;
     std::size_t samples = 1; ///< snapshots that went into these fields
 
+    /// The number of grid points.
     std::size_t size() const { return fields.size(); }
+    /// The fields at grid point `index`, in the grid's numbering.
     const CGFields& operator[](std::size_t index) const { return fields[index]; }
+    /// The fields at grid point `index`, writable.
     CGFields& operator[](std::size_t index) { return fields[index]; }
     /// The fields at the grid point with these indices (0 along averaged directions).
     const CGFields& at(std::size_t ix, std::size_t iy, std::size_t iz) const {
@@ -51,6 +59,7 @@ struct CGFieldGrid {
             fields[i].addScaled(other.fields[i], weight);
         }
     }
+    /// Multiplies every field by `factor` (e.g. one over the total weight of a time average).
     void scale(double factor) {
         for (CGFields& point : fields) {
             point.scale(factor);

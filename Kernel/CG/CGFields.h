@@ -16,8 +16,10 @@
 
 namespace janssen {
 
+/// A 3x3 tensor: stresses and momentum flux.
 using Matrix3 = Eigen::Matrix3d;
 
+/// The CG fields at one point: sums linear in the particle and contact data (compression positive).
 struct CGFields {
     /// rho = sum_i m_i phi(r - r_i) [kg/m^3]
     double density = 0.0;
@@ -55,6 +57,7 @@ struct CGFields {
         contactStress += weight * other.contactStress;
         interactionForceDensity += weight * other.interactionForceDensity;
     }
+    /// Multiplies every field by `factor`.
     void scale(double factor) {
         CGFields scaled;
         scaled.addScaled(*this, factor);

@@ -82,8 +82,11 @@ inline void checkDimensions(int dimensions) {
 /// The truncated Gaussian of width (standard deviation) w, cut off at 3w.
 class GaussianFunction {
 public:
+    /// The cutoff in units of the width: c = 3w.
     static constexpr double cutoffInWidths = 3.0;
 
+    /// A Gaussian of standard deviation `width` [m]; throws std::invalid_argument unless it is positive and
+    /// finite.
     explicit GaussianFunction(double width) : width_(width) {
         if (!(width > 0.0) || !std::isfinite(width)) {
             throw std::invalid_argument("Gaussian CG kernel: width must be in (0, inf) m");
@@ -100,13 +103,16 @@ public:
         inverseTwoWidthSquared_ = 0.5 / (width * width);
     }
 
+    /// The standard deviation w [m].
     double width() const { return width_; }
+    /// The distance from which on the kernel is zero, 3w [m].
     double cutoff() const { return cutoffInWidths * width_; }
     /// The prefactor that makes the D-dimensional integral one (1 for D = 0).
     double normalisation(int dimensions) const {
         return normalisation_.at(static_cast<std::size_t>(dimensions));
     }
 
+    /// phi(offset) in `dimensions` resolved dimensions; zero at and beyond the cutoff.
     double value(const Vec3& offset, int dimensions) const {
         const double distanceSquared = offset.squaredNorm();
         const double c = cutoff();
@@ -137,6 +143,7 @@ public:
         return normalisation_[static_cast<std::size_t>(dimensions)] * acrossLine * alongLine / segment.length;
     }
 
+    /// A one-line description, for file headers.
     std::string description() const { return "Gaussian(w = " + std::to_string(width_) + " m, cutoff 3w)"; }
 
 private:
@@ -148,6 +155,7 @@ private:
 /// Lucy's quartic kernel with cutoff c.
 class LucyFunction {
 public:
+    /// Lucy's kernel with cutoff `cutoff` [m]; throws std::invalid_argument unless it is positive and finite.
     explicit LucyFunction(double cutoff) : cutoff_(cutoff) {
         if (!(cutoff > 0.0) || !std::isfinite(cutoff)) {
             throw std::invalid_argument("Lucy CG kernel: cutoff must be in (0, inf) m");
@@ -157,11 +165,14 @@ public:
                           105.0 / (16.0 * std::numbers::pi * cutoff * cutoff * cutoff)};
     }
 
+    /// The distance c at which the kernel reaches zero [m].
     double cutoff() const { return cutoff_; }
+    /// The prefactor that makes the D-dimensional integral one (1 for D = 0).
     double normalisation(int dimensions) const {
         return normalisation_.at(static_cast<std::size_t>(dimensions));
     }
 
+    /// phi(offset) in `dimensions` resolved dimensions; zero for |offset| >= c.
     double value(const Vec3& offset, int dimensions) const {
         const double rho = offset.norm() / cutoff_;
         if (rho >= 1.0) {
@@ -201,6 +212,7 @@ public:
                (antiderivative(segment.vEnd) - antiderivative(segment.vBegin)) / segment.length;
     }
 
+    /// A one-line description, for file headers.
     std::string description() const { return "Lucy(c = " + std::to_string(cutoff_) + " m)"; }
 
 private:
@@ -212,6 +224,7 @@ private:
 /// The half-open interval puts a particle on a bin boundary into exactly one bin.
 class HeavisideFunction {
 public:
+    /// The box of half width `halfWidth` [m]; throws std::invalid_argument unless it is positive and finite.
     explicit HeavisideFunction(double halfWidth) : halfWidth_(halfWidth) {
         if (!(halfWidth > 0.0) || !std::isfinite(halfWidth)) {
             throw std::invalid_argument("Heaviside CG kernel: half width must be in (0, inf) m");
@@ -221,13 +234,16 @@ public:
                           inverseWidth * inverseWidth * inverseWidth};
     }
 
+    /// The half width h [m].
     double halfWidth() const { return halfWidth_; }
     /// The box reaches h along each axis; the grid uses this to find the points it touches.
     double cutoff() const { return halfWidth_; }
+    /// 1/(2h)^D, the kernel's value inside the box (1 for D = 0).
     double normalisation(int dimensions) const {
         return normalisation_.at(static_cast<std::size_t>(dimensions));
     }
 
+    /// 1/(2h)^D if every component of the offset lies in (-h, h], else 0.
     double value(const Vec3& offset, int dimensions) const {
         for (int k = 0; k < 3; ++k) {
             if (!(offset[k] > -halfWidth_ && offset[k] <= halfWidth_)) {
@@ -258,6 +274,7 @@ public:
         return high > low ? normalisation_[static_cast<std::size_t>(dimensions)] * (high - low) : 0.0;
     }
 
+    /// A one-line description, for file headers.
     std::string description() const { return "Heaviside(h = " + std::to_string(halfWidth_) + " m)"; }
 
 private:
@@ -268,16 +285,21 @@ private:
 /// Any of the kernels, as a value. The evaluation loops dispatch on it once, not per point.
 using CGFunction = std::variant<GaussianFunction, LucyFunction, HeavisideFunction>;
 
+/// The cutoff of whichever kernel `function` holds.
 inline double cutoffOf(const CGFunction& function) {
     return std::visit([](const auto& f) { return f.cutoff(); }, function);
 }
+/// The description of whichever kernel `function` holds.
 inline std::string describe(const CGFunction& function) {
     return std::visit([](const auto& f) { return f.description(); }, function);
 }
+/// phi(offset) of the kernel `function` holds; throws std::invalid_argument unless 0 <= dimensions <= 3.
 inline double valueOf(const CGFunction& function, const Vec3& offset, int dimensions) {
     cg_detail::checkDimensions(dimensions);
     return std::visit([&](const auto& f) { return f.value(offset, dimensions); }, function);
 }
+/// The line integral of the kernel `function` holds along start + s (end - start), s in [sBegin, sEnd];
+/// checks `dimensions` like valueOf.
 inline double lineIntegralOf(const CGFunction& function, const Vec3& start, const Vec3& end, int dimensions,
                              double sBegin = 0.0, double sEnd = 1.0) {
     cg_detail::checkDimensions(dimensions);

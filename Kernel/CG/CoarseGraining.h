@@ -24,12 +24,16 @@ namespace janssen {
 
 class DPMBase;
 
+/// Evaluates the CG fields of a particle state on a grid with one kernel (see the file comment).
 class CoarseGraining {
 public:
+    /// A coarse-graining on `grid` with the kernel `function`.
     CoarseGraining(CGGrid grid, CGFunction function)
         : grid_(std::move(grid)), function_(std::move(function)) {}
 
+    /// The grid the fields are evaluated on.
     const CGGrid& grid() const { return grid_; }
+    /// The kernel.
     const CGFunction& function() const { return function_; }
 
     /// All fields of the given state: the particle sums (density, volume fraction, momentum,

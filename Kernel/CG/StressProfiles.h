@@ -37,6 +37,7 @@ class WallHandler;
 class SpeciesHandler;
 class InteractionHandler;
 
+/// What StressProfiles measures: the container, the points along z, the kernel and the bulk margin.
 struct StressProfileSettings {
     /// The column's interior, bounded by the walls. The profiles cover [min.z, max.z] and average
     /// over the container's x and y extent.
@@ -57,25 +58,36 @@ struct WallTractionProfile {
     std::vector<double> stressRatio;  ///< shearStress / normalStress (NaN where no normal stress)
 };
 
+/// Vertical profiles of density, packing fraction, stresses and wall tractions (see the file comment);
+/// every vector has one entry per z point.
 struct StressProfile {
+    /// The height of each point [m].
     std::vector<double> z;
-    std::vector<double> density;                               ///< [kg/m^3], whole cross-section
-    std::vector<double> volumeFraction;                        ///< whole cross-section
-    std::vector<double> sigmaXX, sigmaYY, sigmaZZ;             ///< [Pa], whole cross-section
-    std::vector<double> bulkSigmaXX, bulkSigmaYY, bulkSigmaZZ; ///< [Pa], bulk cross-section
-    std::vector<double> bulkK; ///< bulkSigmaXX / bulkSigmaZZ (NaN where bulkSigmaZZ <= 0)
+    std::vector<double> density;        ///< [kg/m^3], whole cross-section
+    std::vector<double> volumeFraction; ///< whole cross-section
+    std::vector<double> sigmaXX;        ///< [Pa], whole cross-section
+    std::vector<double> sigmaYY;        ///< [Pa], whole cross-section
+    std::vector<double> sigmaZZ;        ///< [Pa], whole cross-section
+    std::vector<double> bulkSigmaXX;    ///< [Pa], bulk cross-section
+    std::vector<double> bulkSigmaYY;    ///< [Pa], bulk cross-section
+    std::vector<double> bulkSigmaZZ;    ///< [Pa], bulk cross-section
+    std::vector<double> bulkK;          ///< bulkSigmaXX / bulkSigmaZZ (NaN where bulkSigmaZZ <= 0)
+    /// One traction profile per side wall.
     std::vector<WallTractionProfile> walls;
     double time = 0.0; ///< mean time of the samples
+    /// The number of snapshots averaged.
     std::size_t samples = 0;
 
+    /// The number of z points.
     std::size_t size() const { return z.size(); }
 };
 
 /// Columns z, density, volumeFraction, sigma_xx, sigma_yy, sigma_zz, bulk_sigma_xx, bulk_sigma_yy,
-/// bulk_sigma_zz, bulk_K, then <wall>_normalStress, <wall>_shearStress, <wall>_stressRatio per side
-/// wall, after '#' comment lines. Throws std::runtime_error if the file cannot be written.
+/// bulk_sigma_zz, bulk_K, then `<wall>_normalStress`, `<wall>_shearStress`, `<wall>_stressRatio`
+/// per side wall, after '#' comment lines. Throws std::runtime_error if the file cannot be written.
 void writeCsv(const StressProfile& profile, const std::string& path);
 
+/// Time-averaged vertical stress profiles of a column, sampled during a run (see the file comment).
 class StressProfiles {
 public:
     /// Throws std::invalid_argument if the container (or its bulk part) is empty.
@@ -84,14 +96,17 @@ public:
     /// Adds the current state if its time lies in the window (otherwise does nothing, at no cost).
     /// Returns true if it was added.
     bool sample(const DPMBase& simulation);
+    /// The same for an explicit state.
     bool sample(double time, const ParticleHandler& particles, const WallHandler& walls,
                 const SpeciesHandler& species, const InteractionHandler& interactions);
 
+    /// The number of snapshots taken so far.
     std::size_t sampleCount() const { return average_.sampleCount(); }
     /// The time-averaged profiles; ratios (K, wall friction) are ratios of the averaged stresses.
     /// Throws std::logic_error before the first sample.
     StressProfile result() const;
 
+    /// The settings it was made with.
     const StressProfileSettings& settings() const { return settings_; }
 
 private:

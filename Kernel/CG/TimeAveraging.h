@@ -27,15 +27,21 @@
 
 namespace janssen {
 
+/// The closed time interval [begin, end] in which snapshots count; unbounded by default.
 struct TimeWindow {
+    /// The window's start [s].
     double begin = -std::numeric_limits<double>::infinity();
+    /// The window's end [s].
     double end = std::numeric_limits<double>::infinity();
+    /// True if begin <= time <= end.
     bool contains(double time) const { return time >= begin && time <= end; }
 };
 
 /// Weights from a kernel in time: w = psi(t - centre), with psi's width in seconds.
 struct TimeSmoothing {
+    /// The time the smoothed field describes [s].
     double centre = 0.0;
+    /// The kernel in time, used as a 1-D kernel; its width is in seconds.
     CGFunction function = GaussianFunction(1.0);
 };
 
@@ -44,7 +50,9 @@ struct TimeSmoothing {
 template <class Fields>
 class TimeAverage {
 public:
+    /// An unweighted average of the snapshots inside `window`.
     explicit TimeAverage(TimeWindow window = {}) : window_(window) {}
+    /// An average weighted by the kernel of `smoothing`, of the snapshots inside `window`.
     TimeAverage(TimeWindow window, TimeSmoothing smoothing)
         : window_(window), smoothing_(std::move(smoothing)) {}
 
@@ -78,12 +86,17 @@ public:
         return true;
     }
 
+    /// The number of snapshots added.
     std::size_t sampleCount() const { return samples_; }
+    /// True before the first snapshot.
     bool empty() const { return samples_ == 0; }
+    /// The sum of the snapshots' weights.
     double totalWeight() const { return totalWeight_; }
     /// The weighted mean time of the snapshots (zero before the first).
     double meanTime() const { return totalWeight_ > 0.0 ? weightedTime_ / totalWeight_ : 0.0; }
+    /// The time of the first snapshot added [s].
     double firstTime() const { return firstTime_; }
+    /// The time of the latest snapshot added [s].
     double lastTime() const { return lastTime_; }
 
     /// The weighted mean of the snapshots added so far. Throws std::logic_error if there are none.
@@ -107,6 +120,7 @@ public:
         return mean;
     }
 
+    /// Forgets every snapshot; window and smoothing stay.
     void clear() {
         sum_.reset();
         totalWeight_ = weightedTime_ = 0.0;
