@@ -13,6 +13,7 @@
 
 namespace janssen {
 
+/// Sets flush-to-zero and denormals-are-zero for the calling thread (x86 SSE; a no-op elsewhere).
 inline void flushSubnormalsToZero() {
 #if defined(__SSE2__)
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);

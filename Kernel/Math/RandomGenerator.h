@@ -10,8 +10,11 @@
 
 namespace janssen {
 
+/// The project's seeded random generator: a 64-bit Mersenne Twister with platform-independent
+/// deviates (see the file comment).
 class RandomGenerator {
 public:
+    /// A generator started from `seed`.
     explicit RandomGenerator(std::uint64_t seed = 5489u) : engine_(seed) {}
 
     /// Uniform deviate in [0, 1) with 53 random bits.

@@ -8,6 +8,7 @@
 
 namespace janssen {
 
+/// A 3-vector of doubles (Eigen), for positions, velocities, forces.
 using Vec3 = Eigen::Vector3d;
 
 /// Squared length, spelled out because it is the most common test in contact detection.

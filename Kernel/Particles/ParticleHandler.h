@@ -12,8 +12,10 @@
 
 namespace janssen {
 
+/// The index of a particle in its ParticleHandler (its position in every array).
 using ParticleIndex = std::uint32_t;
 
+/// The particles as a struct of arrays (see the file comment).
 class ParticleHandler {
 public:
     /// Adds a sphere of the given radius and species density; mass = rho 4/3 pi r^3 and moment of
@@ -21,33 +23,55 @@ public:
     ParticleIndex add(const Vec3& position, double radius, SpeciesIndex species, double density,
                       const Vec3& velocity = Vec3::Zero(), const Vec3& angularVelocity = Vec3::Zero());
 
+    /// The number of particles.
     std::size_t size() const { return radius.size(); }
+    /// True if there is no particle.
     bool empty() const { return radius.empty(); }
+    /// Removes every particle.
     void clear();
+    /// Reserves room for `n` particles in every array.
     void reserve(std::size_t n);
 
     /// Reorders the particles: the particle now at index k is the one that was at newToOld[k].
     void permute(const std::vector<std::uint32_t>& newToOld);
 
+    /// The sum of the masses [kg].
     double totalMass() const;
+    /// The largest radius [m] (0 without particles).
     double maxRadius() const;
+    /// The smallest radius [m].
     double minRadius() const;
+    /// sum 1/2 m v^2 [J].
     double translationalKineticEnergy() const;
+    /// sum 1/2 I w^2 [J], with I = 2/5 m r^2.
     double rotationalKineticEnergy() const;
+    /// Translational plus rotational kinetic energy [J].
     double kineticEnergy() const { return translationalKineticEnergy() + rotationalKineticEnergy(); }
+    /// sum m v [kg m/s].
     Vec3 totalMomentum() const;
+    /// The mass-weighted mean position [m].
     Vec3 centreOfMass() const;
 
     // The arrays. All have size(); force and torque hold the last computed step's sums.
+    /// Centre positions [m].
     std::vector<Vec3> position;
+    /// Velocities [m/s].
     std::vector<Vec3> velocity;
+    /// Angular velocities [rad/s].
     std::vector<Vec3> angularVelocity;
+    /// Total force of the last force evaluation, gravity included [N].
     std::vector<Vec3> force;
+    /// Total torque of the last force evaluation, about the centre [N m].
     std::vector<Vec3> torque;
+    /// Radii [m].
     std::vector<double> radius;
+    /// Masses, rho 4/3 pi r^3 [kg].
     std::vector<double> mass;
+    /// 1 / mass [1/kg], for the integrator.
     std::vector<double> inverseMass;
+    /// 1 / (2/5 m r^2) [1/(kg m^2)], for the integrator.
     std::vector<double> inverseInertia;
+    /// Each particle's species.
     std::vector<SpeciesIndex> species;
 };
 

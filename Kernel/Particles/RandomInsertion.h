@@ -8,10 +8,13 @@
 
 namespace janssen {
 
+/// What insertRandomSpheres inserts: how many spheres, their sizes, species, density and velocity.
 struct RandomInsertionSettings {
+    /// The number of spheres to insert.
     std::size_t count = 0;
     double meanDiameter = 5e-3;   ///< [m]
     double polydispersity = 0.05; ///< diameters uniform in meanDiameter (1 -+ polydispersity), in [0, 1)
+    /// The species of the inserted spheres.
     SpeciesIndex species = 0;
     double density = 2500.0;                   ///< [kg/m^3]
     Vec3 initialVelocity = Vec3::Zero();       ///< [m/s]

@@ -27,6 +27,8 @@ enum class StiffnessMode {
     ConstantStiffness,
 };
 
+/// The linear spring-dashpot law with Coulomb friction between two species, with its stiffness and
+/// damping precomputed per unit mass (see the file comment).
 struct LinearViscoelasticFrictionLaw {
     /// Inputs, in SI units.
     struct Parameters {
@@ -35,26 +37,34 @@ struct LinearViscoelasticFrictionLaw {
         double slidingFriction = 0.5;                ///< Coulomb coefficient mu, >= 0
         double tangentialStiffnessRatio = 2.0 / 7.0; ///< kt / kn (paper: 2/7)
         double tangentialDampingRatio = 1.0;         ///< gamma_t / gamma_n (paper: 1)
+        /// How k and gamma follow from tc and e (see StiffnessMode).
         StiffnessMode stiffnessMode = StiffnessMode::ConstantContactTime;
         double referenceMass = 0.0; ///< [kg], > 0, used only in ConstantStiffness mode
     };
 
+    /// The law with the default parameters.
     LinearViscoelasticFrictionLaw() : LinearViscoelasticFrictionLaw(Parameters{}) {}
     /// Validates the parameters; throws std::invalid_argument naming the parameter and its range.
     explicit LinearViscoelasticFrictionLaw(const Parameters& parameters);
 
+    /// The parameters it was made from.
     const Parameters& parameters() const { return parameters_; }
+    /// True if mu > 0, i.e. the contact has a tangential force.
     bool hasFriction() const { return parameters_.slidingFriction > 0.0; }
 
     /// The mass that multiplies stiffnessPerMass and dampingPerMass for a pair of effective mass m.
     double massScale(double reducedMass) const {
         return usesReducedMass_ ? reducedMass : parameters_.referenceMass;
     }
+    /// k_n for a pair of effective mass m (paper Eq. 5, plus sign).
     double normalStiffness(double reducedMass) const { return massScale(reducedMass) * stiffnessPerMass_; }
+    /// gamma_n for a pair of effective mass m (paper Eq. 6).
     double normalDamping(double reducedMass) const { return massScale(reducedMass) * dampingPerMass_; }
+    /// k_t = (kt/kn) k_n.
     double tangentialStiffness(double reducedMass) const {
         return parameters_.tangentialStiffnessRatio * normalStiffness(reducedMass);
     }
+    /// gamma_t = (gamma_t/gamma_n) gamma_n.
     double tangentialDamping(double reducedMass) const {
         return parameters_.tangentialDampingRatio * normalDamping(reducedMass);
     }
@@ -67,10 +77,15 @@ struct LinearViscoelasticFrictionLaw {
 
     /// Hot-loop constants: k = massScale * stiffnessPerMass, gamma = massScale * dampingPerMass.
     double stiffnessPerMass() const { return stiffnessPerMass_; }
+    /// See stiffnessPerMass().
     double dampingPerMass() const { return dampingPerMass_; }
+    /// True in ConstantContactTime mode: massScale is the reduced mass, not the reference mass.
     bool usesReducedMass() const { return usesReducedMass_; }
+    /// The Coulomb coefficient mu.
     double slidingFriction() const { return parameters_.slidingFriction; }
+    /// kt / kn.
     double tangentialStiffnessRatio() const { return parameters_.tangentialStiffnessRatio; }
+    /// gamma_t / gamma_n.
     double tangentialDampingRatio() const { return parameters_.tangentialDampingRatio; }
 
     /// k per unit mass as the paper's Eq. 5 prints it, with the minus sign; kept only so that the

@@ -10,8 +10,10 @@
 
 namespace janssen {
 
+/// The index of a species in its SpeciesHandler.
 using SpeciesIndex = std::uint32_t;
 
+/// The species and the contact law of every pair of them (see the file comment).
 class SpeciesHandler {
 public:
     /// Adds a species; its pairs with every existing species get the mixed law (see mixedLaw) until
@@ -21,11 +23,15 @@ public:
     /// Sets the law between species a and b (in either order).
     void setPairLaw(SpeciesIndex a, SpeciesIndex b, const LinearViscoelasticFrictionLaw& law);
 
+    /// The law between species a and b (symmetric; unchecked indices).
     const LinearViscoelasticFrictionLaw& pairLaw(SpeciesIndex a, SpeciesIndex b) const {
         return pairLaws_[a * count_ + b];
     }
+    /// The species with index `i` (unchecked).
     const LinearViscoelasticFrictionSpecies& operator[](SpeciesIndex i) const { return species_[i]; }
+    /// The number of species.
     std::size_t size() const { return count_; }
+    /// True if there is no species.
     bool empty() const { return count_ == 0; }
 
     /// True when some pair has sliding friction: otherwise the frictionless force kernel runs.

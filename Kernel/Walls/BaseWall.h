@@ -13,14 +13,20 @@
 
 namespace janssen {
 
+/// The interface every wall implements (see the file comment); the kernel's walls are InfiniteWall and
+/// its subclasses.
 class BaseWall {
 public:
+    /// A wall called `name` (it names the wall's CSV columns and VTK cells) whose contacts with particles
+    /// use the law between the particle's species and `species`.
     BaseWall(std::string name, SpeciesIndex species) : name_(std::move(name)), species_(species) {}
     virtual ~BaseWall() = default;
     BaseWall(const BaseWall&) = delete;
     BaseWall& operator=(const BaseWall&) = delete;
 
+    /// The wall's name, unique within a simulation.
     const std::string& name() const { return name_; }
+    /// The species whose pair laws govern the wall's contacts.
     SpeciesIndex species() const { return species_; }
 
     /// Velocity of the wall's material (a translating wall: the same everywhere).
@@ -29,11 +35,14 @@ public:
     /// Sum of the forces particles exert on the wall, and their torque about the wall's origin,
     /// from the last force evaluation (the particles feel the opposite).
     const Vec3& force() const { return force_; }
+    /// See force().
     const Vec3& torque() const { return torque_; }
+    /// Zeroes force and torque; the force loop calls it before summing the contacts of a step.
     void resetForce() {
         force_.setZero();
         torque_.setZero();
     }
+    /// Adds one contact's force (on the wall) and its torque about the wall's origin.
     void addForce(const Vec3& force, const Vec3& torque) {
         force_ += force;
         torque_ += torque;
@@ -42,6 +51,7 @@ public:
     /// Time-integration hooks, called once per step by the integrator. A prescribed wall sets its
     /// state from its motion law in drift; a free wall integrates its own equation of motion.
     virtual void kick(double /*halfTimeStep*/) {}
+    /// Moves the wall to its state at `newTime`, one `timeStep` after the current time (see kick).
     virtual void drift(double /*newTime*/, double /*timeStep*/) {}
 
     /// State beyond origin and velocity that a wall type needs to continue a run exactly (e.g. a
@@ -57,6 +67,7 @@ public:
     }
 
 protected:
+    /// The wall's velocity, set by the subclasses' motion.
     Vec3 velocity_ = Vec3::Zero();
 
 private:

@@ -13,32 +13,43 @@
 
 namespace janssen {
 
+/// The paper's free wall: a plane with mass, pushed along its normal by the grains and held by
+/// Coulomb friction on its support (see the file comment).
 class FreeWall : public InfiniteWall {
 public:
     /// `mass` [kg] > 0, `supportFriction` >= 0, `gravity` the acceleration vector [m/s^2].
     FreeWall(std::string name, SpeciesIndex species, const Vec3& outwardNormal, const Vec3& origin,
              double mass, double supportFriction, const Vec3& gravity);
 
+    /// The wall's mass M [kg].
     double mass() const { return mass_; }
     /// Changes the mass [kg] > 0 (e.g. once the bed it holds is known).
     void setMass(double mass);
     /// A held wall does not move whatever the push (e.g. while the bed is being poured).
     void setHeld(bool held);
+    /// True while setHeld(true) keeps the wall still.
     bool isHeld() const { return held_; }
+    /// The Coulomb coefficient mu_support between the wall and its support.
     double supportFriction() const { return supportFriction_; }
     /// Speed along the outward normal [m/s] (positive: moving away from the particles).
     double normalSpeed() const { return normal().dot(velocity()); }
+    /// True while the wall slides (its normal speed is not zero).
     bool isMoving() const { return normalSpeed() != 0.0; }
     /// The particles' push along the outward normal and the support's normal load, from the last
     /// force evaluation [N].
     double push() const { return normal().dot(force()); }
+    /// See push().
     double supportLoad() const;
 
+    /// Half-step velocity update from the push, the support friction and the mass (velocity Verlet's kick);
+    /// a wall that stops within the half step sticks.
     void kick(double halfTimeStep) override;
+    /// Moves the origin by the current velocity over `timeStep`.
     void drift(double newTime, double timeStep) override;
 
     /// Restart support: {mass, held}.
     std::vector<double> extraState() const override { return {mass_, held_ ? 1.0 : 0.0}; }
+    /// Restores {mass, held}; throws std::invalid_argument unless exactly two values are given.
     void setExtraState(const std::vector<double>& state) override;
 
 private:

@@ -10,6 +10,8 @@
 
 namespace janssen {
 
+/// Owns the walls, in the order they were added (the index is the wall's number in contact lists and
+/// output).
 class WallHandler {
 public:
     /// Takes ownership of a wall and returns a reference to it.
@@ -25,13 +27,18 @@ public:
         return add(std::make_unique<Wall>(std::forward<Args>(args)...));
     }
 
+    /// The number of walls.
     std::size_t size() const { return walls_.size(); }
+    /// True if there is no wall.
     bool empty() const { return walls_.empty(); }
+    /// The wall with index `i` (unchecked).
     InfiniteWall& operator[](std::size_t i) { return *walls_[i]; }
+    /// The wall with index `i` (unchecked).
     const InfiniteWall& operator[](std::size_t i) const { return *walls_[i]; }
     /// The wall with this name, or nullptr.
     InfiniteWall* find(const std::string& name);
 
+    /// Removes every wall.
     void clear() { walls_.clear(); }
 
 private:
