@@ -334,9 +334,12 @@ def recorded_command(folder):
     return None
 
 
-def write_done(folder, exit_code, wall_time, arguments):
-    """The completion marker, written through a temporary file so that it is never half there."""
-    text = (f"exit_code {exit_code}\nwall_time_s {wall_time:.1f}\n"
+def write_done(folder, exit_code, wall_time, arguments, cpu_time=None):
+    """The completion marker, written through a temporary file so that it is never half there.
+    cpu_time (user + system seconds of the driver) is what a case cost on a busy machine, where
+    the wall time also counts the other jobs sharing the cores."""
+    cpu_line = f"cpu_time_s {cpu_time:.1f}\n" if cpu_time is not None else ""
+    text = (f"exit_code {exit_code}\nwall_time_s {wall_time:.1f}\n{cpu_line}"
             f"finished {time.strftime('%Y-%m-%dT%H:%M:%S')}\ncommand {shlex.join(arguments)}\n")
     temporary = os.path.join(folder, DONE_FILE + ".tmp")
     with open(temporary, "w") as stream:
@@ -429,17 +432,20 @@ class Runner:
     def _wait_for_one(self):
         while True:
             for name, (process, start, arguments, log) in list(self.running.items()):
-                code = process.poll()
-                if code is None:
+                # wait4 rather than poll: it also returns the child's own CPU time.
+                pid, status, usage = os.wait4(process.pid, os.WNOHANG)
+                if pid == 0:
                     continue
+                code = process.returncode = os.waitstatus_to_exitcode(status)
+                cpu_time = usage.ru_utime + usage.ru_stime
                 log.close()
                 del self.running[name]
                 wall_time = time.monotonic() - start
                 folder = os.path.join(self.output, name)
                 if code == 0:
-                    write_done(folder, code, wall_time, arguments)
+                    write_done(folder, code, wall_time, arguments, cpu_time)
                     self.state[name] = "complete"
-                    self.say(f"done  {name} in {wall_time:.1f} s")
+                    self.say(f"done  {name} in {wall_time:.1f} s ({cpu_time:.1f} s CPU)")
                 else:
                     self.state[name] = "failed"
                     self.say(f"FAIL  {name}: exit code {code} after {wall_time:.1f} s, see "

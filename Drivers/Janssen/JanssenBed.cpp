@@ -65,6 +65,10 @@ void JanssenBed::declareConfig(ConfigSchema& schema) {
                      "a settled-bed restart file to start from instead of pouring (written by any Janssen "
                      "driver as <output>/<name>_bed.restart)");
     schema.addBool("fill.save_bed", true, "write the settled bed to <output>/<name>_bed.restart");
+    schema.addBool("fill.resettle", false,
+                   "let a bed read from fill.bed_file settle again (fill.rest_energy, fill.rest_time) under "
+                   "this run's species before the stroke, e.g. after changing species.contact_time; the "
+                   "resettled bed is saved if fill.save_bed");
 
     schema.addBool("cg.profiles", false,
                    "write coarse-grained vertical profiles (sigma_xx, sigma_yy, sigma_zz, K = sigma_xx / "
@@ -108,7 +112,7 @@ void JanssenBed::setupInitialConditions() {
     const auto count = config().get<std::size_t>("particles.count");
     if (!bedFile.empty()) {
         loadSettledBed(bedFile);
-        bedLoaded_ = true;
+        mustSettle_ = config().get<bool>("fill.resettle");
         particlesToInsert_ = 0;
     } else if (config().get<std::string>("fill.protocol") == "drop") {
         insertBatch(count, 0.0);
@@ -302,7 +306,7 @@ void JanssenBed::actionsAfterTimeStep() {
 }
 
 void JanssenBed::fillingStep() {
-    if (!bedLoaded_ && !bedHasSettled()) {
+    if (mustSettle_ && !bedHasSettled()) {
         return;
     }
     settledTime_ = time();
@@ -311,7 +315,7 @@ void JanssenBed::fillingStep() {
         writeStressProfile(
             (std::filesystem::path(outputDirectory()) / (name() + "_settled_profile.csv")).string());
     }
-    if (!bedLoaded_ && config().get<bool>("fill.save_bed")) {
+    if (mustSettle_ && config().get<bool>("fill.save_bed")) {
         const auto path = std::filesystem::path(outputDirectory()) / (name() + "_bed.restart");
         writeRestartFile(path.string(), *this, config().toIni());
         std::printf("settled bed written to %s\n", path.string().c_str());

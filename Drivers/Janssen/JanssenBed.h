@@ -93,7 +93,7 @@ private:
     double batchStartTime_ = 0.0;
     std::optional<double> restSince_;
     std::optional<double> settledTime_;
-    bool bedLoaded_ = false;
+    bool mustSettle_ = true; ///< false for a loaded bed, unless fill.resettle asks to settle it again
     std::optional<std::uint64_t> profileEvery_; ///< steps between CG profiles, 0 = none
 };
 
