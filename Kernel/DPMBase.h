@@ -44,6 +44,8 @@ namespace janssen {
 
 class RunObserver;
 
+/// The simulation: owns species, particles, walls and contact lists, and runs the velocity-Verlet time
+/// loop with hooks that drivers override (see the file comment).
 class DPMBase {
 public:
     DPMBase() = default;
@@ -77,22 +79,30 @@ public:
 
     /// The columns a driver adds to the CSV time series, besides the standard ones.
     CsvColumns& csv() { return csvColumns_; }
+    /// See csv().
     const CsvColumns& csv() const { return csvColumns_; }
     /// The region the scene lives in; VTK output draws the walls as polygons clipped to it. Unset,
     /// the particles' bounding box padded by one largest diameter is used.
     void setDomain(const AxisAlignedBox& domain) { domain_ = domain; }
+    /// The domain set by setDomain, if any.
     const std::optional<AxisAlignedBox>& domain() const { return domain_; }
 
     /// Calls setupInitialConditions (once), checks the scene, chooses the time step, builds the
     /// contact lists and computes the initial forces. Throws std::invalid_argument on a bad scene.
     void initialize();
+    /// True once initialize() (or resumeWithoutForceEvaluation) has run.
     bool isInitialized() const { return initialized_; }
     /// One velocity-Verlet step, with the before/after hooks. Throws NumericalInstability.
     void timeStep();
 
     // ---- Hooks for drivers ----
+    /// Creates the scene: species, walls and particles (and CSV columns, domain). Called once, by
+    /// initialize(); a restart (--restart) calls it too and then replaces the particles and the
+    /// walls' states with those of the file.
     virtual void setupInitialConditions() {}
+    /// Called at the start of every step, before the first kick (e.g. to change a wall's motion).
     virtual void actionsBeforeTimeStep() {}
+    /// Called at the end of every step, after the forces and the second kick (e.g. to measure).
     virtual void actionsAfterTimeStep() {}
     /// Called after initialisation and then every output interval.
     virtual void writeOutput() {}
@@ -105,13 +115,21 @@ public:
     virtual std::string dumpState(const std::string& reason);
 
     // ---- Settings ----
+    /// The run's name: the stem of its output files (`<name>.csv`, ...).
     void setName(std::string name) { name_ = std::move(name); }
+    /// See setName().
     const std::string& name() const { return name_; }
+    /// The folder output files go to (default: the current folder).
     void setOutputDirectory(std::string directory) { outputDirectory_ = std::move(directory); }
+    /// See setOutputDirectory().
     const std::string& outputDirectory() const { return outputDirectory_; }
+    /// The gravitational acceleration [m/s^2] (default (0, 0, -9.81)).
     void setGravity(const Vec3& gravity) { gravity_ = gravity; }
+    /// See setGravity().
     const Vec3& gravity() const { return gravity_; }
+    /// The simulation time at which solve() stops [s].
     void setTimeMax(double timeMax) { timeMax_ = timeMax; }
+    /// See setTimeMax().
     double timeMax() const { return timeMax_; }
     /// Fixes the time step [s]. Overrides any fraction.
     void setTimeStep(double timeStep);
@@ -119,6 +137,7 @@ public:
     void setTimeStepFraction(double fraction);
     /// Time between writeOutput calls [s]; <= 0 means only at the start.
     void setOutputInterval(double interval) { outputInterval_ = interval; }
+    /// See setOutputInterval().
     double outputInterval() const { return outputInterval_; }
     /// Renumbers the particles by linked cell every `steps` steps (0 = never, the default), for
     /// memory locality in large or multi-threaded runs. Particle indices then change during the run.
@@ -131,8 +150,11 @@ public:
     void setOverlapWarningThreshold(double threshold) { overlapWarning_ = threshold; }
 
     // ---- State ----
+    /// The simulation time [s].
     double time() const { return time_; }
+    /// The number of steps taken.
     std::uint64_t step() const { return step_; }
+    /// The time step chosen by initialize() [s] (zero before).
     double timeStepSize() const { return timeStep_; }
     /// Smallest contact time over the species pairs that the scene's particles and walls use.
     double smallestContactTime() const;
@@ -142,17 +164,28 @@ public:
         step_ = step;
     }
 
+    /// The species and their pair laws.
     SpeciesHandler& species() { return species_; }
+    /// The species and their pair laws.
     const SpeciesHandler& species() const { return species_; }
+    /// The particles.
     ParticleHandler& particles() { return particles_; }
+    /// The particles.
     const ParticleHandler& particles() const { return particles_; }
+    /// The walls.
     WallHandler& walls() { return walls_; }
+    /// The walls.
     const WallHandler& walls() const { return walls_; }
+    /// The contact lists and force loops.
     InteractionHandler& interactions() { return interactions_; }
+    /// The contact lists and force loops.
     const InteractionHandler& interactions() const { return interactions_; }
+    /// The simulation's random generator (seeded by random.seed).
     RandomGenerator& random() { return random_; }
+    /// The simulation's random generator.
     const RandomGenerator& random() const { return random_; }
 
+    /// Contact counts, overlaps and elastic energy of the current contacts.
     ContactStatistics contactStatistics() const {
         return interactions_.statistics(particles_, walls_, species_);
     }
@@ -170,7 +203,7 @@ public:
     void resumeWithoutForceEvaluation(double timeStep);
 
 protected:
-    /// The path a blow-up dump goes to: <outputDirectory>/<name>_blowup.csv.
+    /// The path a blow-up dump goes to: `<outputDirectory>/<name>_blowup.csv`.
     std::string stateDumpPath() const;
 
 private:

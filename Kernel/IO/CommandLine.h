@@ -16,11 +16,16 @@
 
 namespace janssen {
 
+/// The parsed command line (see the file comment).
 struct CommandLineOptions {
+    /// --config FILE: an INI or JSON config file.
     std::optional<std::string> configFile;
     std::vector<std::string> assignments; ///< the --set arguments, in order
+    /// --output DIR: where the run's files go.
     std::optional<std::string> outputDirectory;
+    /// --restart FILE: continue from this restart file.
     std::optional<std::string> restartFile;
+    /// --help: print the usage and every config key, then exit.
     bool help = false;
 };
 
@@ -34,7 +39,9 @@ std::string helpText(const std::string& programName, const ConfigSchema& schema)
 
 /// What a run was asked to do.
 struct RunRequest {
+    /// The parsed command line.
     CommandLineOptions options;
+    /// The resolved config: defaults, restart file's config, config file, then --set values.
     Config config;
     std::optional<RestartData> restart; ///< read from --restart FILE
 };

@@ -25,6 +25,7 @@ struct ConfigSetting {
     std::string value; ///< as written
 };
 
+/// A resolved config: every declared key with its value (see the file comment).
 class Config {
 public:
     /// Every key of `schema` at its default.
@@ -34,19 +35,24 @@ public:
     /// wrong type and out-of-range value and throws one InputError listing them all.
     static Config resolve(const ConfigSchema& schema, const std::vector<ConfigSetting>& settings);
 
+    /// The value of key `name` as T (a floating-point type, an integer type, bool or std::string). Throws
+    /// std::logic_error for an undeclared key, the wrong type, or an integer that does not fit T.
     template <class T>
     T get(const std::string& name) const;
 
+    /// The stored value of key `name`; throws std::logic_error if it was never declared.
     const ConfigValue& value(const std::string& name) const;
     /// Sets a declared key; the value must have the key's type and lie in its range (logic_error).
     void set(const std::string& name, const ConfigValue& value);
 
+    /// The schema the config was resolved against.
     const ConfigSchema& schema() const { return schema_; }
 
     /// The whole config as INI text, sections in the order their first key was declared; reading it
     /// back with resolve(schema, readIniText(...)) gives the same values.
     std::string toIni() const;
 
+    /// Equal when every key has the same value.
     friend bool operator==(const Config& a, const Config& b) { return a.values_ == b.values_; }
 
 private:

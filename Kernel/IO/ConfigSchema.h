@@ -20,6 +20,7 @@
 
 namespace janssen {
 
+/// The type of a config key's value.
 enum class ConfigType { Double, Integer, Bool, String };
 
 /// "double", "integer", "bool" or "string": the words error messages and --help use.
@@ -30,7 +31,9 @@ using ConfigValue = std::variant<double, std::int64_t, bool, std::string>;
 
 /// One end of a numeric range; inclusive for ']' or '[', exclusive for ')' or '('.
 struct Bound {
+    /// The end point.
     double value = 0.0;
+    /// True if the end point itself is allowed.
     bool inclusive = true;
 };
 
@@ -39,9 +42,12 @@ class Range {
 public:
     /// Any finite number.
     Range() = default;
+    /// The interval between `lower` and `upper`; a missing bound is infinite.
     Range(std::optional<Bound> lower, std::optional<Bound> upper) : lower_(lower), upper_(upper) {}
 
+    /// [low, high]
     static Range closed(double low, double high) { return {Bound{low, true}, Bound{high, true}}; }
+    /// (low, high)
     static Range open(double low, double high) { return {Bound{low, false}, Bound{high, false}}; }
     /// (low, high]
     static Range leftOpen(double low, double high) { return {Bound{low, false}, Bound{high, true}}; }
@@ -51,9 +57,12 @@ public:
     static Range atLeast(double low) { return {Bound{low, true}, std::nullopt}; }
     /// (low, inf)
     static Range greaterThan(double low) { return {Bound{low, false}, std::nullopt}; }
+    /// (0, inf)
     static Range positive() { return greaterThan(0.0); }
+    /// [0, inf)
     static Range nonNegative() { return atLeast(0.0); }
 
+    /// True if `value` is finite and lies in the range.
     bool contains(double value) const;
     /// Interval notation, e.g. "(0, 1]" or "[0, inf)".
     std::string toString() const;
@@ -66,7 +75,9 @@ private:
 /// Everything declared about one key.
 struct ConfigKey {
     std::string name; ///< "section.key"
+    /// The value's type.
     ConfigType type = ConfigType::Double;
+    /// The value when no config file or --set gives one.
     ConfigValue defaultValue;
     std::string unit;                        ///< SI unit, empty for dimensionless numbers, flags and names
     std::string description;                 ///< one line, for --help
@@ -75,7 +86,9 @@ struct ConfigKey {
 
     /// The allowed values in words: "(0, 1]", "one of: glass, steel", "true or false", "any text".
     std::string allowedText() const;
+    /// The part of the name before the first '.': the INI section.
     std::string section() const;
+    /// The part of the name after the first '.'.
     std::string keyInSection() const;
 };
 
@@ -83,10 +96,13 @@ struct ConfigKey {
 /// its range) throws std::logic_error: a programming error in the driver, found the first time it runs.
 class ConfigSchema {
 public:
+    /// Declares a floating-point key with its default, SI unit ("" if none), one-line description and range.
     void addDouble(const std::string& name, double defaultValue, const std::string& unit,
                    const std::string& description, Range range = Range());
+    /// Declares an integer key with its default, unit, description and range.
     void addInteger(const std::string& name, std::int64_t defaultValue, const std::string& unit,
                     const std::string& description, Range range = Range());
+    /// Declares a true/false key.
     void addBool(const std::string& name, bool defaultValue, const std::string& description);
     /// `allowed` lists the accepted values; leave it empty to accept any text.
     void addString(const std::string& name, const std::string& defaultValue, const std::string& description,

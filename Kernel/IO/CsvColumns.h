@@ -1,6 +1,6 @@
 #pragma once
 /// \file CsvColumns.h
-/// The quantities a driver adds to the CSV time series (<output>/<name>.csv), each a function
+/// The quantities a driver adds to the CSV time series (`<output>/<name>.csv`), each a function
 /// read during the run:
 ///
 ///     csv().addColumn("W", "m", [this] { return width(); });
@@ -17,6 +17,7 @@
 
 namespace janssen {
 
+/// How often a CSV column is read within each row's interval.
 enum class Sampling {
     EveryStep, ///< averaged over every step of the interval
     Spread,    ///< averaged over csvSpreadSamplesPerRow evenly spaced steps of the interval
@@ -25,22 +26,30 @@ enum class Sampling {
 /// How many evenly spaced steps of each CSV interval a Spread column is read at.
 constexpr std::size_t csvSpreadSamplesPerRow = 10;
 
+/// One column of the CSV time series: its header, unit, the function that reads it, and how often.
 struct CsvColumn {
     std::string name; ///< the header; letters, digits and _ . - only, so pandas reads it as is
     std::string unit; ///< SI unit ("" for a pure number), documented in Output.md, not in the file
+    /// Reads the column's current value.
     std::function<double()> value;
+    /// How often it is read (see Sampling).
     Sampling sampling = Sampling::EveryStep;
 };
 
+/// The columns a driver adds to the CSV time series (DPMBase::csv()).
 class CsvColumns {
 public:
     /// Throws std::logic_error for a name already used or not made of [A-Za-z0-9_.-].
     void addColumn(std::string name, std::string unit, std::function<double()> value,
                    Sampling sampling = Sampling::EveryStep);
+    /// Adds a column given as a whole; the same checks as addColumn.
     void add(CsvColumn column);
 
+    /// The columns, in the order they were added (their order in the file).
     const std::vector<CsvColumn>& columns() const { return columns_; }
+    /// The number of columns.
     std::size_t size() const { return columns_.size(); }
+    /// True if no column was added.
     bool empty() const { return columns_.empty(); }
 
 private:

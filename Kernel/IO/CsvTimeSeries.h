@@ -1,6 +1,6 @@
 #pragma once
 /// \file CsvTimeSeries.h
-/// Writes a CSV time series of interval averages: one header line (time,step,<columns>), then one
+/// Writes a CSV time series of interval averages: one header line (time,step,`<columns>`), then one
 /// row per sample interval of `stepsPerRow` steps. Intervals end at the steps that are multiples
 /// of stepsPerRow, so a restarted run continues the same grid.
 ///
@@ -8,9 +8,9 @@
 /// step is its last step, and every column is the mean of its values over the interval: at every
 /// step, or at csvSpreadSamplesPerRow evenly spaced steps for Sampling::Spread columns.
 ///
-/// Rows are appended to <path>.part as they are made. After the first row, then at most every 2 s
-/// of wall-clock time, the complete rows are copied to <path> through a temporary file and a
-/// rename, so <path> always holds complete rows; finish() then renames <path>.part itself to <path>.
+/// Rows are appended to `<path>.part` as they are made. After the first row, then at most every 2 s
+/// of wall-clock time, the complete rows are copied to `<path>` through a temporary file and a
+/// rename, so `<path>` always holds complete rows; finish() then renames `<path>.part` itself to `<path>`.
 
 #include "IO/CsvColumns.h"
 
@@ -23,10 +23,11 @@
 
 namespace janssen {
 
+/// Writes the CSV time series of interval averages (see the file comment).
 class CsvTimeSeries {
 public:
-    /// Writes the header to <path>.part. For a restarted run, `resumeAfterStep` keeps the rows of
-    /// an existing <path> up to that step, if its header is the same. Throws std::runtime_error if
+    /// Writes the header to `<path>.part`. For a restarted run, `resumeAfterStep` keeps the rows of
+    /// an existing `<path>` up to that step, if its header is the same. Throws std::runtime_error if
     /// the file cannot be written, std::invalid_argument for stepsPerRow = 0.
     CsvTimeSeries(std::filesystem::path path, std::vector<CsvColumn> columns, std::uint64_t stepsPerRow,
                   std::optional<std::uint64_t> resumeAfterStep = std::nullopt);
@@ -37,13 +38,16 @@ public:
 
     /// Call after every step, with the time and step number after it.
     void record(double time, std::uint64_t step);
-    /// Writes the unfinished last row (if any step is in it), then moves <path>.part to <path>.
+    /// Writes the unfinished last row (if any step is in it), then moves `<path>.part` to `<path>`.
     void finish();
-    /// Copies the complete rows written so far to <path> (through a temporary file and a rename).
+    /// Copies the complete rows written so far to `<path>` (through a temporary file and a rename).
     void publish();
 
+    /// The number of rows written so far.
     std::size_t rowCount() const { return rowCount_; }
+    /// The final file's path (the rows go to `<path>.part` first).
     const std::filesystem::path& path() const { return path_; }
+    /// The header line: time,step and the column names.
     std::string header() const;
 
 private:

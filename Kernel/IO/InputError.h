@@ -9,8 +9,10 @@
 
 namespace janssen {
 
+/// Bad user input, with every problem found (see the file comment); the program exits with code 2.
 class InputError : public std::runtime_error {
 public:
+    /// A single problem.
     explicit InputError(const std::string& message) : InputError(std::vector<std::string>{message}) {}
     /// All the problems found in one pass, so that the user can fix them at once.
     explicit InputError(std::vector<std::string> messages)

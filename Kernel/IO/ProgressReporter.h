@@ -4,7 +4,7 @@
 ///
 ///     t = 0.4213 s of 1.5 s (28%), 2.1e+06 particle-steps/s, 41 s left
 ///
-/// On a terminal it is redrawn in place (\r) at most four times a second; otherwise (a log file)
+/// On a terminal it is redrawn in place (`\r`) at most four times a second; otherwise (a log file)
 /// a plain line is printed each time another 10 % of the run is done.
 
 #include <chrono>
@@ -13,6 +13,7 @@
 
 namespace janssen {
 
+/// Prints the progress line of a run on a stream (see the file comment).
 class ProgressReporter {
 public:
     /// `interactive`: redraw in place (stderr is a terminal); the run goes from startTime to endTime.

@@ -20,15 +20,19 @@ class DPMBase;
 /// A restart file that cannot be used; what() says which file and why.
 class RestartError : public std::runtime_error {
 public:
+    /// `what` names the file and the reason.
     explicit RestartError(const std::string& what) : std::runtime_error(what) {}
 };
 
 /// The state of one wall as stored: its motion law is not stored (the driver rebuilds the walls
 /// from the config), only where it is and how fast it moves, plus any extra state a wall type has.
 struct WallState {
+    /// The wall's name; walls are matched by name when a restart is applied.
     std::string name;
     Vec3 normal = Vec3::Zero(); ///< not restored (the driver fixes it); lets tools draw the wall
+    /// A point of the wall's plane [m].
     Vec3 origin = Vec3::Zero();
+    /// The wall's velocity [m/s].
     Vec3 velocity = Vec3::Zero();
     Vec3 force = Vec3::Zero();  ///< from the last force evaluation, as BaseWall::force()
     Vec3 torque = Vec3::Zero(); ///< from the last force evaluation, as BaseWall::torque()
@@ -38,14 +42,21 @@ struct WallState {
 /// Everything a restart file holds.
 struct RestartData {
     std::string path; ///< the file it was read from, for messages
+    /// The file's format version (restartFormatVersion when it was read by this build).
     std::uint32_t formatVersion = 0;
+    /// The simulation time [s].
     double time = 0.0;
+    /// The step counter.
     std::uint64_t step = 0;
+    /// The time step the run used [s]; the restarted run keeps it.
     double timeStep = 0.0;
+    /// Every particle, with the forces of the step it was saved at.
     ParticleHandler particles;
+    /// Every wall's state, in the order of the simulation's WallHandler.
     std::vector<WallState> walls;
     std::vector<StoredSpring> pairSprings; ///< first < second, both particle indices
     std::vector<StoredSpring> wallSprings; ///< first indexes `walls` (this file's order), second a particle
+    /// The random generator's state (RandomGenerator::state()).
     std::string randomState;
     std::string config; ///< the resolved config the run was made with (INI text)
 };

@@ -20,18 +20,24 @@ namespace janssen::restart_encoding {
 /// Appends values to a growing byte buffer (a std::string, the type file writers take).
 class ByteWriter {
 public:
+    /// Appends a 32-bit unsigned integer (4 bytes, little-endian).
     void u32(std::uint32_t value) { little(value, 4); }
+    /// Appends a 64-bit unsigned integer (8 bytes, little-endian).
     void u64(std::uint64_t value) { little(value, 8); }
+    /// Appends a double as the 8 little-endian bytes of its bits.
     void f64(double value) { u64(std::bit_cast<std::uint64_t>(value)); }
+    /// Appends the three components x, y, z.
     void vec3(const Vec3& v) {
         f64(v.x());
         f64(v.y());
         f64(v.z());
     }
+    /// Appends a 64-bit byte count and the bytes.
     void text(const std::string& s) {
         u64(s.size());
         bytes_ += s;
     }
+    /// Appends the bytes as they are.
     void raw(std::span<const unsigned char> bytes) {
         for (const unsigned char byte : bytes) {
             bytes_.push_back(static_cast<char>(byte));
@@ -45,7 +51,9 @@ public:
         }
     }
 
+    /// The number of bytes written.
     std::size_t size() const { return bytes_.size(); }
+    /// The buffer.
     const std::string& bytes() const { return bytes_; }
 
 private:
@@ -71,17 +79,23 @@ public:
 /// are left, so that no corrupt length can read out of bounds or allocate more than the file holds.
 class ByteReader {
 public:
+    /// A reader positioned at the first byte of `bytes` (which must outlive it).
     explicit ByteReader(std::span<const unsigned char> bytes) : bytes_(bytes) {}
 
+    /// Reads a 32-bit unsigned integer; throws MalformedBytes past the end.
     std::uint32_t u32() { return static_cast<std::uint32_t>(little(4)); }
+    /// Reads a 64-bit unsigned integer; throws MalformedBytes past the end.
     std::uint64_t u64() { return little(8); }
+    /// Reads a double, bit for bit.
     double f64() { return std::bit_cast<double>(u64()); }
+    /// Reads three doubles x, y, z.
     Vec3 vec3() {
         const double x = f64();
         const double y = f64();
         const double z = f64();
         return Vec3(x, y, z);
     }
+    /// Reads a text written by ByteWriter::text; `what` names it in the MalformedBytes message.
     std::string text(const char* what) {
         const std::size_t length = count(1, what);
         const std::span<const unsigned char> characters = take(length, what);
@@ -99,6 +113,7 @@ public:
         return static_cast<std::size_t>(n);
     }
 
+    /// The bytes not yet read.
     std::size_t remaining() const { return bytes_.size() - offset_; }
 
 private:

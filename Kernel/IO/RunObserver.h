@@ -7,6 +7,7 @@ namespace janssen {
 
 class DPMBase;
 
+/// The hooks through which the time loop drives the output layer (see the file comment).
 class RunObserver {
 public:
     virtual ~RunObserver() = default;

@@ -19,6 +19,7 @@
 
 namespace janssen {
 
+/// The output of a run started with solve(argc, argv): CSV, VTK, restart files and the progress line.
 class RunOutput : public RunObserver {
 public:
     /// `resolvedConfig` is stored in every restart file; `resumed` is true for a restarted run,
@@ -32,7 +33,7 @@ public:
 
     /// The signal that stopped the run, or 0.
     int stopSignal() const { return StopSignalHandler::received(); }
-    /// <output>/<name>.restart
+    /// `<output>/<name>.restart`
     static std::filesystem::path restartPath(const DPMBase& simulation);
 
 private:

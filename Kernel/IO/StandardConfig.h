@@ -17,6 +17,7 @@ namespace janssen {
 
 class DPMBase;
 
+/// Declares the [time], [output], [random] and [parallel] keys listed in the file comment.
 void declareStandardKeys(ConfigSchema& schema);
 
 /// Sets the simulation's name, end time, time step (or fraction) and random seed from the config.
@@ -30,6 +31,7 @@ struct OutputSettings {
     std::uint64_t restartInterval = 0; ///< [steps]; 0 = a restart file only at the end
     bool progress = true;              ///< a progress line on stderr
 
+    /// The [output] keys of a resolved config.
     static OutputSettings fromConfig(const Config& config);
 };
 

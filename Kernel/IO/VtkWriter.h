@@ -33,6 +33,7 @@ AxisAlignedBox paddedBoundingBox(const ParticleHandler& particles);
 
 /// One entry of a .pvd collection.
 struct PvdDataSet {
+    /// The frame's simulation time [s].
     double time = 0.0;
     int part = 0;     ///< 0 particles, 1 walls
     std::string file; ///< relative to the .pvd's directory
@@ -43,19 +44,23 @@ void writePvd(const std::filesystem::path& path, const std::vector<PvdDataSet>& 
 /// Reads one back; throws std::runtime_error naming the file if it is not a VTK collection.
 std::vector<PvdDataSet> readPvd(const std::filesystem::path& path);
 
-/// The VTK frames of one run: <name>_particles_<k>.vtu and <name>_walls_<k>.vtu for k = 0, 1, ...,
-/// listed with their times in <name>.pvd, which is rewritten after every frame.
+/// The VTK frames of one run: `<name>_particles_<k>.vtu` and `<name>_walls_<k>.vtu` for k = 0, 1, ...,
+/// listed with their times in `<name>.pvd`, which is rewritten after every frame.
 class VtkTimeSeries {
 public:
-    /// For a restarted run, `resumeAfterTime` keeps the frames of an existing <name>.pvd up to that
+    /// For a restarted run, `resumeAfterTime` keeps the frames of an existing `<name>.pvd` up to that
     /// time and numbers the new frames after them.
     VtkTimeSeries(std::filesystem::path directory, std::string name, bool compress,
                   std::optional<double> resumeAfterTime = std::nullopt);
 
+    /// Writes frame k (particles and walls clipped to `clipBox`) for simulation time `time` and rewrites
+    /// the .pvd.
     void writeFrame(double time, const ParticleHandler& particles, const WallHandler& walls,
                     const AxisAlignedBox& clipBox);
 
+    /// The number of frames written, including those kept from a restarted run.
     std::size_t frameCount() const { return frameCount_; }
+    /// `<directory>/<name>.pvd`
     std::filesystem::path pvdPath() const { return directory_ / (name_ + ".pvd"); }
 
 private:

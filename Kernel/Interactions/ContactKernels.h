@@ -16,11 +16,13 @@ namespace janssen {
 
 /// One contact's force on its first particle (the partner feels -force) and the torques.
 struct ContactForce {
+    /// True if the particles (or particle and wall) overlap; every other member is zero otherwise.
     bool touching = false;
     Vec3 force = Vec3::Zero();          ///< on the first particle i
     Vec3 torqueOnFirst = Vec3::Zero();  ///< on i (zero without friction)
     Vec3 torqueOnSecond = Vec3::Zero(); ///< on j (pairs only; zero without friction)
     Vec3 normal = Vec3::Zero();         ///< unit, from j (or the wall) towards i
+    /// The overlap delta > 0 [m].
     double overlap = 0.0;
     double armOfFirst = 0.0; ///< distance from i's centre to the contact point, r_i - overlap/2
 };

@@ -15,16 +15,22 @@ namespace janssen {
 /// Half Verlet list in compressed-row form: the partners j > i of particle i are
 /// partner[rowStart[i] .. rowStart[i+1]), in increasing order of j.
 struct PairList {
+    /// Row offsets: particle i's partners start at rowStart[i] (size: particles + 1).
     std::vector<std::uint32_t> rowStart;
+    /// The partner j of each entry.
     std::vector<std::uint32_t> partner;
+    /// Each entry's tangential spring.
     std::vector<Vec3> spring;
 
+    /// The number of pairs in the list.
     std::size_t size() const { return partner.size(); }
 };
 
 /// Particles near one wall, in increasing index order, each with its tangential spring.
 struct WallCandidateList {
+    /// The particles near the wall.
     std::vector<std::uint32_t> particle;
+    /// Each one's tangential spring with the wall.
     std::vector<Vec3> spring;
 };
 
@@ -33,6 +39,7 @@ struct WallCandidateList {
 struct StoredSpring {
     std::uint32_t first = 0;  ///< particle i (pairs) or wall index (wall contacts)
     std::uint32_t second = 0; ///< particle j > i (pairs) or the particle (wall contacts)
+    /// The spring's stretch xi [m].
     Vec3 spring = Vec3::Zero();
 };
 

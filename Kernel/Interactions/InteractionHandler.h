@@ -21,6 +21,7 @@ namespace janssen {
 struct ContactView {
     std::uint32_t first = 0;  ///< particle i
     std::uint32_t second = 0; ///< particle j, or the wall index when isWallContact
+    /// True for a particle-wall contact.
     bool isWallContact = false;
     Vec3 normal = Vec3::Zero();       ///< unit vector from j (or the wall) towards i
     Vec3 contactPoint = Vec3::Zero(); ///< middle of the overlap
@@ -30,7 +31,9 @@ struct ContactView {
 
 /// Quantities that describe the current contact network; computed on demand, never in the force loop.
 struct ContactStatistics {
+    /// The number of touching particle pairs.
     std::size_t particleContacts = 0;
+    /// The number of touching particle-wall contacts.
     std::size_t wallContacts = 0;
     double maxOverlap = 0.0;          ///< [m]
     double maxRelativeOverlap = 0.0;  ///< overlap / diameter of the smaller partner
@@ -38,17 +41,20 @@ struct ContactStatistics {
     double elasticEnergy = 0.0;       ///< [J], normal and tangential springs
 };
 
+/// Finds the contacts and computes their forces (see the file comment).
 class InteractionHandler {
 public:
     /// The Verlet skin [m]: extra distance beyond contact that the lists include. Non-positive
     /// means "choose": 0.1 times the largest particle diameter, set at the next rebuild.
     void setSkin(double skin) { requestedSkin_ = skin; }
+    /// The skin in use [m].
     double skin() const { return skin_; }
 
     /// Threads of the force loops (OpenMP; 1 = the serial loops). Any thread count gives the same
     /// forces bit for bit: the parallel loops store each pair's force and add them to the particles
     /// in the serial loop's order (ParallelForces.cpp).
     void setThreadCount(unsigned threads) { threads_ = threads > 0 ? threads : 1; }
+    /// The number of threads of the force loops.
     unsigned threadCount() const { return threads_; }
 
     /// Renumbers the particles in the order of their linked cell (particles close in space become
@@ -62,6 +68,8 @@ public:
     /// build, or a wall's plane moved so far that a particle could have reached it unseen.
     /// Returns true if it rebuilt. Throws NumericalInstability on a non-finite position.
     bool rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls);
+    /// Rebuilds the lists now from linked cells, carrying over every non-zero spring and any given to
+    /// restoreSprings. Throws NumericalInstability on a non-finite position.
     void rebuild(const ParticleHandler& particles, const WallHandler& walls);
 
     /// Sets every particle's force to m g plus its contact forces and its torque to the contact
@@ -69,6 +77,7 @@ public:
     void computeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                        const Vec3& gravity, double timeStep);
 
+    /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
                                  const SpeciesHandler& species) const;
 
@@ -86,11 +95,14 @@ public:
 
     /// All non-zero springs, for restart files. Pairs have first < second.
     std::vector<StoredSpring> pairSprings() const;
+    /// See pairSprings(): the wall springs, first the wall index, second the particle.
     std::vector<StoredSpring> wallSprings() const;
     /// Springs to be put back at the next rebuild (which this call forces).
     void restoreSprings(std::vector<StoredSpring> pairs, std::vector<StoredSpring> walls);
 
+    /// The Verlet pair list (for tests and tools).
     const PairList& pairList() const { return pairs_; }
+    /// The number of list rebuilds so far (for tests and benchmarks).
     std::size_t rebuildCount() const { return rebuildCount_; }
 
 private:

@@ -12,6 +12,7 @@
 
 namespace janssen {
 
+/// Linked cells for neighbour search (see the file comment).
 class LinkedCellGrid {
 public:
     /// Bins the positions into cells of edge >= minimumCellSize. If the particles are so spread out
@@ -48,8 +49,11 @@ public:
         }
     }
 
+    /// The cell indices of position x, clamped to the grid.
     std::array<int, 3> cellOf(const Vec3& x) const;
+    /// The number of cells.
     std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
+    /// The cells' edge length [m].
     double cellSize() const { return cellSize_; }
     /// Particles ordered by cell (the permutation a locality sort would apply).
     const std::vector<std::uint32_t>& particlesByCell() const { return cellParticles_; }

@@ -8,8 +8,10 @@
 
 namespace janssen {
 
+/// Thrown when the state has blown up (see the file comment); DPMBase::solve reports it and returns 3.
 class NumericalInstability : public std::runtime_error {
 public:
+    /// `what` says what blew up, where and when.
     explicit NumericalInstability(const std::string& what) : std::runtime_error(what) {}
 };
 
