@@ -161,6 +161,7 @@ def fig3(args):
     depth_runs = [r for r in load_folder(args.folders[1], args.bin_width) if r.kind != "static"]
     if not depth_runs:
         raise jf.JanssenInputError(f"'{args.folders[1]}' has no moving-wall run")
+    depth_runs += _runs_at_missing_depths(velocity_runs, depth_runs, args.h0)
     models = ["classical"] + dynamic_models(args.dynamic)
     fitted = [r for r in velocity_runs + depth_runs if not (r.setting("wall.velocity", 0.0) > args.fit_max_velocity)]
     kappas = kappas_for(models, fitted, args.h0, args.kappa)
@@ -182,6 +183,15 @@ def fig3(args):
     figure.suptitle("Fig. 3: classical (dashed) and dynamic (dotted, dash-dot) Janssen fits, one kappa each",
                     fontsize=11)
     return figure, velocity_runs + depth_runs, kappas, fitted
+
+
+def _runs_at_missing_depths(velocity_runs, depth_runs, h0_mode):
+    """The velocity sweep's stroke at the depth sweep's wall velocity, if the depth sweep has no run
+    at that depth: the depth sweep need not repeat the velocity sweep's bed (D0 = W0 = 0.025 m)."""
+    velocity = depth_runs[0].setting("wall.velocity")
+    depths = {round(r.beds[h0_mode].depth, 9) for r in depth_runs}
+    return [r for r in velocity_runs if r.kind == "moving-wall" and r.setting("wall.velocity", 0.0) == velocity
+            and round(r.beds[h0_mode].depth, 9) not in depths]
 
 
 def fig4(args):
