@@ -42,6 +42,7 @@ endif()
 add_subdirectory(Kernel)
 add_subdirectory(Drivers)
 add_subdirectory(Tools)
+add_subdirectory(Documentation) # Doxygen target `doc` and the documentation tests
 
 if(JANSSEN_BUILD_TESTS)
     find_package(GTest REQUIRED)
