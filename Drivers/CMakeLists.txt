@@ -1,6 +1,7 @@
 add_executable(PouredColumn Demo/PouredColumn.cpp)
 target_link_libraries(PouredColumn PRIVATE JanssenKernel janssen_options)
 add_subdirectory(Janssen)
+add_subdirectory(Tutorials)
 
 # The demo driver runs as a program: --help lists its keys, bad config values end it with one line
 # and exit code 2, and its .ini file holds exactly its defaults.
