@@ -155,3 +155,26 @@ TEST(JanssenStaticBed, WritesCoarseGrainedProfilesWhenAsked) {
     const double area = 0.025 * 0.025;
     EXPECT_NEAR(sigmaAtCutoff * area / bed.baseForce(), 1.0, 0.15);
 }
+
+TEST_F(JanssenDriver, LoadedBedSettlesAgainUnderStifferContactsWhenAsked) {
+    // fill.resettle: the tc = 1e-3 s bed, loaded with tc = 3e-4 s, must come to rest again before
+    // the run goes on, and its overlaps shrink with the stiffness, as (tc'/tc)^2 = 0.09 for a bed
+    // whose contact forces carry the same weight: below 0.2 of the loaded bed's largest overlap.
+    const auto loaded = readCsv(directory_ / "StaticBed.csv").at("max_relative_overlap").back();
+    StaticBedJanssen bed;
+    const auto directory = freshDirectory("resettle");
+    ASSERT_EQ(runDriver(bed, directory, fromBed({"species.contact_time=3e-4", "fill.resettle=true"})), 0);
+    ASSERT_TRUE(bed.settledTime().has_value());
+    EXPECT_GE(*bed.settledTime(), 0.05); // at least fill.rest_time at rest
+    const auto resettled = readCsv(directory / "StaticBed.csv").at("max_relative_overlap").back();
+    EXPECT_LT(resettled, 0.2 * loaded);
+    EXPECT_TRUE(std::filesystem::exists(directory / "StaticBed_bed.restart"));
+    EXPECT_LT(std::abs(bed.baseForce() + bed.sideWallVerticalForce() - bed.weight()) / bed.weight(), 0.01);
+    // Without fill.resettle the loaded bed counts as settled after its first step, and is not
+    // written again.
+    StaticBedJanssen asLoaded;
+    const auto other = freshDirectory("no-resettle");
+    ASSERT_EQ(runDriver(asLoaded, other, fromBed({"species.contact_time=3e-4"})), 0);
+    EXPECT_DOUBLE_EQ(*asLoaded.settledTime(), asLoaded.timeStepSize());
+    EXPECT_FALSE(std::filesystem::exists(other / "StaticBed_bed.restart"));
+}
