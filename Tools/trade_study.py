@@ -15,13 +15,16 @@ name, as the sweep file names them:
     wall velocity  v<value>           parameter wall.velocity, reference: the smallest
     tc = 1e-6 window  window-tc<value>  parameter species.contact_time, reference: the smallest
     static beds    bed-tc<value>      F_base / M g of the re-settled beds, reference: the smallest tc
+    static beds    pour-tc<value> + pour  the same for beds poured at each tc
     fill protocol  static-<protocol>-W<width>  drop against batches at each width
 
 Within a group, each moving-wall run's F_base(W) is averaged in bins of W (the group's bin width:
 fluctuations average out, the trend stays), interpolated onto the reference run's bin centres
 inside the common W range, and compared: RMS and maximum of F / F_ref - 1. The reference itself
-scores zero; its own noise is estimated as the RMS relative standard error of its bin means
-(a deviation below about twice that is not resolved).
+scores zero; its own noise is estimated from the scatter of its rows about a straight line in
+each bin (a deviation below about twice that is not resolved). Because single bins are noisy, each
+run's classical Janssen kappa (janssen_fit.py, H0 = box.model_height) is also fitted, and its
+relative change from the reference's kappa reported: one number from the whole stroke.
 
 Output (PREFIX from -o): PREFIX.csv (one row per case), PREFIX_pareto.png (CPU time against the RMS
 deviation), PREFIX_overlays.png (F_base(W) of each group), and a summary on stdout: per group the
@@ -64,7 +67,8 @@ GROUPS = (
     Group("time step", r"dt[0-9.e+-]+", "time.step_fraction", 2.5e-3, extra=("tc1e-4",)),
     Group("wall velocity", r"v[0-9.e+-]+", "wall.velocity", 2.5e-3),
     Group("tc window", r"window-tc[0-9.e+-]+", "species.contact_time", 2.5e-4),
-    Group("static bed stiffness", r"bed-tc[0-9.e+-]+", "species.contact_time", 0.0, kind="static"),
+    Group("re-settled static beds", r"bed-tc[0-9.e+-]+", "species.contact_time", 0.0, kind="static"),
+    Group("poured static beds", r"pour-tc[0-9.e+-]+", "species.contact_time", 0.0, extra=("pour",), kind="static"),
 )
 PROTOCOL_PATTERN = re.compile(r"static-(?P<protocol>[a-z]+)-W(?P<width>[0-9.e+-]+)")
 
@@ -180,11 +184,23 @@ def bin_noise(case, bin_width):
     return float(np.sqrt(np.mean(np.square(noise)))) if noise else float("nan")
 
 
+def classical_kappa(case):
+    """The classical Janssen kappa of the run's whole stroke (H0 = box.model_height, bins of one
+    diameter), with its uncertainty: one number that uses every row, so it resolves changes far
+    smaller than the scatter of single W bins."""
+    data = jf.load_run(case.csv_path, name=case.name)
+    fit = jf.fit_kappa("classical", [(data.beds["model"], data.width, data.force)], "model", (case.name,))
+    return fit.kappa, fit.kappa_err
+
+
 def compare_to_reference(title, members, reference, bin_width):
-    """RMS and maximum relative deviation of each member's F_base(W) from the reference's."""
+    """RMS and maximum relative deviation of each member's F_base(W) from the reference's, and the
+    relative change of its classical kappa."""
     w_ref, f_ref, _ = binned_curve(reference, bin_width)
     noise = bin_noise(reference, bin_width)
+    kappa_ref, _ = classical_kappa(reference)
     for case in members:
+        kappa, kappa_err = classical_kappa(case)
         w, f, _ = binned_curve(case, bin_width)
         inside = (w_ref >= w.min()) & (w_ref <= w.max())
         if inside.sum() < 2:
@@ -194,7 +210,8 @@ def compare_to_reference(title, members, reference, bin_width):
         case.deviations[title] = dict(reference=reference.name, rms_deviation=float(np.sqrt(np.mean(deviation ** 2))),
                                       max_deviation=float(np.max(np.abs(deviation))), reference_noise=noise,
                                       compared_from=float(w_ref[inside].min()),
-                                      compared_to=float(w_ref[inside].max()))
+                                      compared_to=float(w_ref[inside].max()), kappa=kappa, kappa_err=kappa_err,
+                                      kappa_deviation=kappa / kappa_ref - 1.0)
 
 
 def group_members(group, cases):
@@ -240,7 +257,8 @@ def analyse(cases):
 CSV_COLUMNS = ("case", "group", "reference", "contact_time", "step_fraction", "wall_velocity", "protocol", "width",
                "particles", "steps", "particle_timesteps", "wall_time_s", "cpu_time_s",
                "particle_timesteps_per_cpu_s", "max_overlap", "mean_overlap", "F_base_over_weight",
-               "rms_deviation", "max_deviation", "reference_noise", "compared_from", "compared_to")
+               "rms_deviation", "max_deviation", "reference_noise", "compared_from", "compared_to", "kappa",
+               "kappa_err", "kappa_deviation")
 
 
 def write_csv(cases, path):
@@ -270,7 +288,7 @@ def cheapest_within(title, members, tolerance):
 def print_summary(cases, groups, protocols, out=None):
     out = out or sys.stdout
     print(f"{'case':<22} {'group':<22} {'CPU s':>8} {'pts/CPU s':>10} {'max ovl':>8} {'F/Mg':>7} "
-          f"{'RMS dev':>8} {'max dev':>8}", file=out)
+          f"{'RMS dev':>8} {'max dev':>8} {'kappa':>14} {'dkappa':>7}", file=out)
     for group_title in [g.title for g in GROUPS] + ["fill protocol", ""]:
         for case in cases.values():
             if group_title not in case.deviations and (group_title or case.deviations):
@@ -278,7 +296,9 @@ def print_summary(cases, groups, protocols, out=None):
             r, d = case.results, case.deviations.get(group_title, {})
             print(f"{case.name:<22} {group_title or '-':<22} {r['cpu_time_s']:8.1f} "
                   f"{r['particle_timesteps_per_cpu_s']:10.3g} {r['max_overlap']:8.2%} {r['F_base_over_weight']:7.4f} "
-                  f"{d.get('rms_deviation', math.nan):8.2%} {d.get('max_deviation', math.nan):8.2%}", file=out)
+                  f"{d.get('rms_deviation', math.nan):8.2%} {d.get('max_deviation', math.nan):8.2%} "
+                  f"{d.get('kappa', math.nan):7.4f}+-{d.get('kappa_err', math.nan):.4f} "
+                  f"{d.get('kappa_deviation', math.nan):7.2%}", file=out)
     print(file=out)
     for title, (group, members, reference) in groups.items():
         noise = reference.deviations[title].get("reference_noise", math.nan)
