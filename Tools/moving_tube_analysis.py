@@ -18,8 +18,8 @@ with H the bed height (the H_measured column at the start of the move). Walls mo
 grains up with fully mobilised friction: that is the formula with kappa > 0. Walls moving down pull
 the grains down: friction changes sign, which is the same formula with kappa < 0 (lambda < 0), i.e.
 M_app / M = (|lambda| / H) (exp(H / |lambda|) - 1) > 1. For each run, kappa is the value for which
-the model gives the measured plateau, the mean of M_app / M over the second half of the move; its
-range comes from the plateau's row-to-row standard deviation. Bad input ends the program with one
+the model gives the measured plateau, the mean of M_app / M over the last quarter of the move; its
+range comes from the row-to-row standard deviation there. Bad input ends the program with one
 line 'error: ...' and exit code 2.
 """
 import argparse
@@ -111,9 +111,9 @@ def summarise(folder):
         summary["t_move"] = table["time"] - table["time"][0]
     else:
         summary["t_move"] = table["wall_shift"] / velocity
-    second_half = np.arange(ratio.size) >= ratio.size // 2
-    summary.update(velocity=config.getfloat("tube", "wall_velocity"), plateau=float(ratio[second_half].mean()),
-                   spread=float(ratio[second_half].std()), height=float(table["H_measured"][0]))
+    last_quarter = np.arange(ratio.size) >= ratio.size - max(1, ratio.size // 4)
+    summary.update(velocity=velocity, plateau=float(ratio[last_quarter].mean()),
+                   spread=float(ratio[last_quarter].std()), height=float(table["H_measured"][0]))
     return summary
 
 
@@ -162,6 +162,9 @@ def plot(runs, path):
             ax.axhline(run["plateau"], color="tab:green", lw=1, label="settled bed, walls at rest")
     ax.axhline(1.0, color="grey", lw=0.8)
     ax.set_yscale("log")
+    ticks = [t for t in (0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50) if ax.get_ylim()[0] <= t <= ax.get_ylim()[1]]
+    ax.set_yticks(ticks, [f"{t:g}" for t in ticks])
+    ax.minorticks_off()
     ax.set_xlabel("time since the walls started [s]")
     ax.set_ylabel("apparent mass / mass  (F_base / M g)")
     ax.set_title(f"Moving tube: D = {width * 1e3:.0f} mm, H = {height * 1e3:.0f} mm, mu_w = {mu}")

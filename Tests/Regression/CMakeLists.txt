@@ -22,3 +22,9 @@ add_test(NAME config-reference-is-current
          COMMAND ${CMAKE_COMMAND} -E env bash -c
                  "bash '${PROJECT_SOURCE_DIR}/Tools/generate-config-reference.sh' '${PROJECT_BINARY_DIR}' \"$0\" && diff -u '${PROJECT_SOURCE_DIR}/Documentation/ConfigKeys.md' \"$0\""
                  ${CMAKE_CURRENT_BINARY_DIR}/ConfigKeys.generated.md)
+
+# The tutorial driver MovingTube (Drivers/Tutorials/MovingTube): the sign of the moving-wall effect.
+add_executable(moving-tube-tests MovingTubeTest.cpp)
+target_include_directories(moving-tube-tests PRIVATE ${PROJECT_SOURCE_DIR}/Drivers/Tutorials/MovingTube)
+target_link_libraries(moving-tube-tests PRIVATE JanssenKernel janssen_options GTest::gtest GTest::gtest_main)
+gtest_discover_tests(moving-tube-tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
