@@ -35,6 +35,63 @@ void DPMBase::setTimeStepFraction(double fraction) {
     requestedTimeStep_ = 0.0;
 }
 
+namespace {
+
+/// The largest time step at which this code's velocity-Verlet step is linearly stable for one
+/// isolated contact of effective mass m. The overlap obeys delta'' = -w^2 delta - c delta' with
+/// w^2 = k/m and c = gamma/m; the force of step n+1 uses the half-step velocity v_{n+1/2}, so one
+/// step maps (delta, v) by the matrix [[1 - w^2 dt^2, (1 - c dt) dt], [-w^2 dt, 1 - c dt]]. Its
+/// determinant is 1 - c dt and its trace 2 - w^2 dt^2 - c dt; both eigenvalues lie inside the unit
+/// circle iff w^2 dt^2 + 2 c dt < 4, i.e. dt < (sqrt(c^2 + 4 w^2) - c) / w^2. Undamped this is
+/// 2/w = (2/pi) tc; with damping it is shorter (at e = 0.01 it is 0.17 tc), and it stays finite
+/// for an overdamped pair, which has no contact time at all.
+double stableTimeStep(const LinearViscoelasticFrictionLaw& law, double reducedMass) {
+    const double scale = law.massScale(reducedMass) / reducedMass;
+    const double omegaSquared = scale * law.stiffnessPerMass();
+    const double damping = scale * law.dampingPerMass();
+    return (std::sqrt(damping * damping + 4.0 * omegaSquared) - damping) / omegaSquared;
+}
+
+/// The smallest stable time step (see stableTimeStep) over the species pairs the scene uses, with
+/// the names of the pair that sets it.
+struct StabilityLimit {
+    double timeStep = std::numeric_limits<double>::infinity();
+    std::string pair;
+};
+
+StabilityLimit smallestStableTimeStep(const SpeciesHandler& species, const ParticleHandler& particles,
+                                      const WallHandler& walls) {
+    std::vector<double> lightest(species.size(), std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        auto& m = lightest.at(particles.species[i]);
+        m = std::min(m, particles.mass[i]);
+    }
+    StabilityLimit limit;
+    auto consider = [&](SpeciesIndex a, SpeciesIndex b, double reducedMass) {
+        const double dt = stableTimeStep(species.pairLaw(a, b), reducedMass);
+        if (dt < limit.timeStep) {
+            limit.timeStep = dt;
+            limit.pair = "'" + species[a].name + "'-'" + species[b].name + "'";
+        }
+    };
+    for (SpeciesIndex a = 0; a < species.size(); ++a) {
+        if (!std::isfinite(lightest[a])) {
+            continue;
+        }
+        for (SpeciesIndex b = a; b < species.size(); ++b) {
+            if (std::isfinite(lightest[b])) {
+                consider(a, b, lightest[a] * lightest[b] / (lightest[a] + lightest[b]));
+            }
+        }
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+            consider(a, walls[w].species(), lightest[a]);
+        }
+    }
+    return limit;
+}
+
+} // namespace
+
 double DPMBase::smallestContactTime() const {
     // The lightest particle of each species gives that species' shortest contact.
     std::vector<double> lightest(species_.size(), std::numeric_limits<double>::infinity());
@@ -117,6 +174,19 @@ void DPMBase::initialize() {
             std::cerr << "warning: " << detail.str() << "; above tc/20 collisions lose accuracy\n";
         }
     }
+    // Strong damping (small e) and overdamped pairs (stiffness mode, light particles) make the
+    // explicit step unstable below tc/5. A packing's highest frequency exceeds one pair's, so half
+    // the single-contact limit is allowed.
+    const StabilityLimit stability = smallestStableTimeStep(species_, particles_, walls_);
+    if (timeStep_ > 0.5 * stability.timeStep) {
+        std::ostringstream message;
+        message << "time step dt = " << timeStep_ << " s is above half the stability limit "
+                << stability.timeStep << " s of the velocity-Verlet step for the contacts of species pair "
+                << stability.pair
+                << " (damping or stiffness too large for dt); allowed: dt <= " << 0.5 * stability.timeStep
+                << " s";
+        throw std::invalid_argument(message.str());
+    }
     rotation_ = species_.anyFriction();
     interactions_.rebuild(particles_, walls_);
     interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
@@ -177,6 +247,21 @@ void DPMBase::timeStep() {
 }
 
 void DPMBase::checkStability() {
+    // A grain that moves more than its radius in one step passes through contacts unseen. No
+    // granular flow at an accepted time step gets near this (a collision at dt = tc/5 would need an
+    // overlap of a radius), but an unstable step ejects grains at ever larger speeds, and once they
+    // fly free no overlap shows it.
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        const double speed = particles_.velocity[i].norm();
+        const double radiiPerStep = speed * timeStep_ / particles_.radius[i];
+        if (!(radiiPerStep <= 1.0)) {
+            std::ostringstream message;
+            message << "runaway speed: particle " << i << " moves " << radiiPerStep
+                    << " radii per time step (speed " << speed << " m/s) at t = " << time_
+                    << " s; the time step is too large for the contact stiffness or damping";
+            throw NumericalInstability(message.str());
+        }
+    }
     const ContactStatistics stats = contactStatistics();
     if (!(stats.maxRelativeOverlap <= maxRelativeOverlap_)) {
         std::ostringstream message;

@@ -1,5 +1,6 @@
-// Very fast walls (1 and 5 m/s, 200 and 1000 d/s): nothing leaves the box, no grain is lost, and
-// the bed detaches from the wall, as the paper describes for its fastest wall (a gap opens).
+// Very fast walls (1 and 5 m/s, 200 and 1000 d/s): nothing leaves the box, no grain is lost (the
+// particle count and total mass at the end of the stroke are those at its start, to round-off),
+// and the bed detaches from the wall, as the paper describes for its fastest wall (a gap opens).
 
 #include "JanssenTestSupport.h"
 #include "MovingWallJanssen.h"
@@ -10,14 +11,30 @@ using namespace janssen;
 using namespace janssen::testing;
 
 namespace {
+/// The moving-wall driver, noting the bed's particle count and mass when the stroke starts.
+class ObservedMovingWall : public MovingWallJanssen {
+public:
+    std::size_t countAtStart = 0;
+    double massAtStart = 0.0;
+
+protected:
+    bool startStroke() override {
+        countAtStart = particles().size();
+        massAtStart = particles().totalMass();
+        return MovingWallJanssen::startStroke();
+    }
+};
+
 void checkFastWall(double velocity, double minimumGap) {
-    MovingWallJanssen run;
+    ObservedMovingWall run;
     auto settings = fastSettings(300);
     settings.push_back("wall.velocity=" + std::to_string(velocity));
     settings.push_back("wall.end_width=0.1");
     ASSERT_EQ(runDriver(run, freshDirectory("fast-wall-" + std::to_string(velocity)), settings), 0);
     const auto& particles = run.particles();
     ASSERT_EQ(particles.size(), 300u);
+    EXPECT_EQ(run.countAtStart, 300u);
+    EXPECT_NEAR(particles.totalMass(), run.massAtStart, 1e-12 * run.massAtStart);
     double rightmost = 0.0;
     for (std::size_t i = 0; i < particles.size(); ++i) {
         const Vec3& x = particles.position[i];

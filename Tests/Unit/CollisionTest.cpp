@@ -41,9 +41,10 @@ LinearViscoelasticFrictionLaw frictionlessLaw(double tc, double e) {
 /// Steps `sim` through one collision. overlap(sim) and normalVelocity(sim) describe the contact;
 /// the normal velocity is negative while the partners approach.
 CollisionMeasurement measureCollision(DPMBase& sim, const std::function<double(const DPMBase&)>& overlap,
-                                      const std::function<double(const DPMBase&)>& normalVelocity) {
+                                      const std::function<double(const DPMBase&)>& normalVelocity,
+                                      double dt = timeStep) {
     sim.setGravity(Vec3::Zero());
-    sim.setTimeStep(timeStep);
+    sim.setTimeStep(dt);
     sim.initialize();
     CollisionMeasurement result;
     const double approach = normalVelocity(sim);
@@ -55,7 +56,7 @@ CollisionMeasurement measureCollision(DPMBase& sim, const std::function<double(c
         return previousTime +
                (sim.time() - previousTime) * previousOverlap / (previousOverlap - currentOverlap);
     };
-    const auto maxSteps = static_cast<int>(20.0 * contactTime / timeStep);
+    const auto maxSteps = static_cast<int>(20.0 * contactTime / dt);
     for (int step = 0; step < maxSteps; ++step) {
         sim.timeStep();
         const double current = overlap(sim);
@@ -76,10 +77,10 @@ CollisionMeasurement measureCollision(DPMBase& sim, const std::function<double(c
 
 /// Two spheres on the x axis, closing at approachSpeed, with a gap of about 20 steps of flight.
 CollisionMeasurement collideSpheres(const LinearViscoelasticFrictionLaw& law, double radius0, double density0,
-                                    double radius1, double density1) {
+                                    double radius1, double density1, double dt = timeStep) {
     DPMBase sim;
     const SpeciesIndex s = sim.species().add({"grain", density0, law});
-    const double gap = 20.5 * approachSpeed * timeStep;
+    const double gap = 20.5 * approachSpeed * dt;
     sim.particles().add(Vec3(0, 0, 0), radius0, s, density0, Vec3(0.5 * approachSpeed, 0, 0));
     sim.particles().add(Vec3(radius0 + radius1 + gap, 0, 0), radius1, s, density1,
                         Vec3(-0.5 * approachSpeed, 0, 0));
@@ -93,25 +94,26 @@ CollisionMeasurement collideSpheres(const LinearViscoelasticFrictionLaw& law, do
             const auto& p = d.particles();
             const Vec3 n = (p.position[0] - p.position[1]).normalized();
             return (p.velocity[0] - p.velocity[1]).dot(n);
-        });
+        },
+        dt);
 }
 
 /// A sphere falling (without gravity) onto a base wall at z = 0 at approachSpeed.
-CollisionMeasurement collideWithWall(const LinearViscoelasticFrictionLaw& law, double radius,
-                                     double density) {
+CollisionMeasurement collideWithWall(const LinearViscoelasticFrictionLaw& law, double radius, double density,
+                                     double dt = timeStep) {
     DPMBase sim;
     const SpeciesIndex grain = sim.species().add({"grain", density, law});
     const SpeciesIndex wall = sim.species().add({"wall", 0.0, law});
     sim.species().setPairLaw(grain, wall, law);
     sim.walls().emplace<InfiniteWall>("base", wall, Vec3(0, 0, -1), Vec3(0, 0, 0));
-    const double gap = 20.5 * approachSpeed * timeStep;
+    const double gap = 20.5 * approachSpeed * dt;
     sim.particles().add(Vec3(0, 0, radius + gap), radius, grain, density, Vec3(0, 0, -approachSpeed));
     return measureCollision(
         sim,
         [](const DPMBase& d) {
             return d.particles().radius[0] - d.walls()[0].distance(d.particles().position[0]);
         },
-        [](const DPMBase& d) { return d.particles().velocity[0].dot(-d.walls()[0].normal()); });
+        [](const DPMBase& d) { return d.particles().velocity[0].dot(-d.walls()[0].normal()); }, dt);
 }
 
 void report(const std::string& what, double measured, double expected) {
@@ -228,4 +230,61 @@ TEST(Collision, ConstantStiffnessModeScalesContactTimeWithMass) {
     p.referenceMass = 0.5 * mass;
     const auto reference = collideSpheres(LinearViscoelasticFrictionLaw(p), radius, density, radius, density);
     EXPECT_NEAR(reference.duration, contactTime, 0.01 * contactTime);
+}
+
+// ---- The extremes of restitution, at the time step each needs ----
+//
+// The scheme's restitution error is first order in dt: the dashpot force gamma v jumps from zero
+// to its full value when a contact opens and closes, and the steps sample that jump; and the force
+// of a step uses the half-step velocity. In absolute terms the error is about -(0.1 ... 0.4) dt/tc
+// (a model of the scheme, and the measurements below), so it matters relative to a small e: at the
+// default dt = tc/50, e = 0.01 comes out near 0.004 and e = 0.001 near 0. Small restitutions need
+// dt of order 0.004 e tc for 1 %; e = 1 has no dashpot and is exact to round-off at any stable dt.
+
+namespace {
+void expectRestitution(const CollisionMeasurement& m, double e, double tolerance, const std::string& label) {
+    report(label, m.restitution, e);
+    EXPECT_NEAR(m.restitution, e, tolerance * e) << label;
+}
+} // namespace
+
+TEST(Collision, ElasticAtTheDefaultTimeStep) {
+    // e = 1, dt = tc/50: restitution 1 within 1 % (measured: 1 to 1e-5), sphere-sphere and sphere-wall.
+    const auto law = frictionlessLaw(contactTime, 1.0);
+    const double dt = contactTime / 50.0;
+    expectRestitution(collideSpheres(law, 1e-3, 2500.0, 1e-3, 2500.0, dt), 1.0, 0.01, "e=1 spheres, tc/50");
+    expectRestitution(collideWithWall(law, 1e-3, 2500.0, dt), 1.0, 0.01, "e=1 sphere-wall, tc/50");
+}
+
+TEST(Collision, NearlyCriticalDampingAtASmallStep) {
+    // e = 0.01 at dt = tc/8000: within 1 % (model of the scheme: -0.46 %), sphere-sphere and wall.
+    const auto law = frictionlessLaw(contactTime, 0.01);
+    const double dt = contactTime / 8000.0;
+    expectRestitution(collideSpheres(law, 1e-3, 2500.0, 1e-3, 2500.0, dt), 0.01, 0.01,
+                      "e=0.01 spheres, tc/8000");
+    expectRestitution(collideWithWall(law, 1e-3, 2500.0, dt), 0.01, 0.01, "e=0.01 sphere-wall, tc/8000");
+}
+
+TEST(Collision, VanishingRestitutionAtAVerySmallStep) {
+    // e = 1e-3 (the limit e -> 0) at dt = tc/30000: within 1 % (model: -0.45 %).
+    const auto law = frictionlessLaw(contactTime, 1e-3);
+    const double dt = contactTime / 30000.0;
+    expectRestitution(collideSpheres(law, 1e-3, 2500.0, 1e-3, 2500.0, dt), 1e-3, 0.01,
+                      "e=1e-3 spheres, tc/30000");
+    expectRestitution(collideWithWall(law, 1e-3, 2500.0, dt), 1e-3, 0.01, "e=1e-3 sphere-wall, tc/30000");
+}
+
+TEST(Collision, RestitutionErrorIsFirstOrderInTheTimeStep) {
+    // e = 0.01: halving dt from tc/1000 to tc/2000 halves the error e_measured - e (ratio 2 within
+    // 20 %), the signature of a first-order error; at the default tc/50 the error is large
+    // (measured restitution below 0.8 e), which is why the tests above use smaller steps.
+    const auto law = frictionlessLaw(contactTime, 0.01);
+    const double coarse = collideSpheres(law, 1e-3, 2500.0, 1e-3, 2500.0, contactTime / 1000.0).restitution;
+    const double fine = collideSpheres(law, 1e-3, 2500.0, 1e-3, 2500.0, contactTime / 2000.0).restitution;
+    const double atDefault = collideSpheres(law, 1e-3, 2500.0, 1e-3, 2500.0, contactTime / 50.0).restitution;
+    report("e=0.01 spheres, tc/1000", coarse, 0.01);
+    report("e=0.01 spheres, tc/2000", fine, 0.01);
+    report("e=0.01 spheres, tc/50", atDefault, 0.01);
+    EXPECT_NEAR((coarse - 0.01) / (fine - 0.01), 2.0, 0.4);
+    EXPECT_LT(atDefault, 0.8 * 0.01);
 }

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 using namespace janssen;
@@ -70,8 +71,9 @@ double settle(DPMBase& sim, double maxDuration) {
 }
 
 struct WallLoad {
-    double base = 0.0;  ///< vertical force the grains exert on the base, downwards positive [N]
-    double sides = 0.0; ///< the same summed over the four side walls [N]
+    double base = 0.0;        ///< vertical force the grains exert on the base, downwards positive [N]
+    double sides = 0.0;       ///< the same summed over the four side walls [N]
+    double sidesNormal = 0.0; ///< horizontal (normal) force on the four side walls, summed [N]
 };
 
 /// The vertical wall loads averaged over the next `steps` steps.
@@ -82,10 +84,12 @@ WallLoad averageLoad(DPMBase& sim, int steps) {
         load.base -= sim.walls()[0].force().z();
         for (std::size_t w = 1; w < sim.walls().size(); ++w) {
             load.sides -= sim.walls()[w].force().z();
+            load.sidesNormal += std::hypot(sim.walls()[w].force().x(), sim.walls()[w].force().y());
         }
     }
     load.base /= steps;
     load.sides /= steps;
+    load.sidesNormal /= steps;
     return load;
 }
 
@@ -110,13 +114,13 @@ TEST(Column, FrictionlessBaseCarriesTheWholeWeight) {
     }
 }
 
-TEST(Column, FrictionalWallsShareTheWeightWithTheBase) {
-    // 60 grains in a 12 mm (3 d) box, mu = mu_w = 0.5. Filled and settled, then the base is lowered by
-    // 0.5 mm at 5 mm/s and the column settles again. Then base + side-wall vertical forces = M g
-    // within 0.1 %, and the base carries clearly less than the weight (below 0.9 M g).
-    DPMBase sim;
+namespace {
+/// 60 grains (mu = 0.5) in a 12 mm (3 d) box with wall friction wallMu, filled and settled; then the
+/// base is lowered by 0.5 mm at 5 mm/s, so that the column slides down along the walls and their
+/// friction is mobilised upwards, and the column settles again. Returns the loads over 500 steps.
+WallLoad loweredColumn(DPMBase& sim, double wallMu) {
     sim.random() = RandomGenerator(3);
-    buildColumn(sim, 0.012, 60, 0.1, 0.5, 0.5);
+    buildColumn(sim, 0.012, 60, 0.1, 0.5, wallMu);
     settle(sim, 1.5);
     const double start = sim.time(), drop = 0.5e-3, speed = 5e-3, duration = drop / speed;
     sim.walls()[0].setPrescribedMotion(
@@ -126,14 +130,53 @@ TEST(Column, FrictionalWallsShareTheWeightWithTheBase) {
         sim.timeStep();
     }
     const double kinetic = settle(sim, 1.5);
-    ASSERT_EQ(sim.walls()[0].velocity().z(), 0.0) << "the base has stopped";
+    EXPECT_EQ(sim.walls()[0].velocity().z(), 0.0) << "the base has stopped";
     const WallLoad load = averageLoad(sim, 500);
     const double w = weight(sim);
     std::printf(
-        "[ measured ] frictional column after %.2f s (E_kin,trans = %.1e M g d): base %.5f M g + sides "
-        "%.5f M g = %.6f M g (tolerance 1e-3)\n",
-        sim.time(), kinetic, load.base / w, load.sides / w, (load.base + load.sides) / w);
+        "[ measured ] mu_w = %g column after %.2f s (E_kin,trans = %.1e M g d): base %.5f M g + sides "
+        "%.5f M g = %.6f M g (tolerance 1e-3); side walls: vertical / normal force %.4f\n",
+        wallMu, sim.time(), kinetic, load.base / w, load.sides / w, (load.base + load.sides) / w,
+        load.sides / load.sidesNormal);
+    return load;
+}
+} // namespace
+
+TEST(Column, FrictionalWallsShareTheWeightWithTheBase) {
+    // mu = mu_w = 0.5, the base lowered: base + side-wall vertical forces = M g within 0.1 %, and the
+    // base carries clearly less than the weight (below 0.9 M g).
+    DPMBase sim;
+    const WallLoad load = loweredColumn(sim, 0.5);
+    const double w = weight(sim);
     EXPECT_NEAR((load.base + load.sides) / w, 1.0, 1e-3);
     EXPECT_LT(load.base / w, 0.9);
     EXPECT_GT(load.sides / w, 0.1);
+}
+
+TEST(Column, FrictionlessWallsLeaveTheWholeWeightToTheBase) {
+    // Frictional grains (mu = 0.5) but mu_w = 0, the same lowering of the base: Janssen's limit
+    // mu_w -> 0, no wall can hold grains up, so the base carries M g within 0.1 % and the side walls'
+    // vertical force is below 1e-9 M g.
+    DPMBase sim;
+    const WallLoad load = loweredColumn(sim, 0.0);
+    const double w = weight(sim);
+    EXPECT_NEAR(load.base / w, 1.0, 1e-3);
+    EXPECT_LT(std::abs(load.sides) / w, 1e-9);
+}
+
+TEST(Column, VeryLargeWallFrictionIsLimitedByTheGrains) {
+    // mu_w = 10, the same lowering. Janssen's formula with mu_w = 10 (lambda = W / (4 K mu_w), about
+    // a twentieth of the width) would put almost no load on the base; but Janssen assumes the wall
+    // friction fully mobilised, and a grain at a wall can roll and slide on its neighbours (mu = 0.5),
+    // so the friction actually mobilised, vertical over normal wall force, stays far below mu_w:
+    // below 1 (measured 0.12, and 0.20 at mu_w = 0.5; the base then carries 0.48 and 0.34 M g: more
+    // wall friction does not mean less load on the base in one lowered packing). What holds: force
+    // balance (base + walls = M g within 0.1 %) and a clear share on the walls (base below 0.9 M g).
+    DPMBase sim;
+    const WallLoad load = loweredColumn(sim, 10.0);
+    const double w = weight(sim);
+    EXPECT_NEAR((load.base + load.sides) / w, 1.0, 1e-3);
+    EXPECT_LT(load.base / w, 0.9);
+    EXPECT_GT(load.sides / load.sidesNormal, 0.0);
+    EXPECT_LT(load.sides / load.sidesNormal, 1.0);
 }

@@ -7,6 +7,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <string>
 
 using namespace janssen;
 
@@ -35,6 +37,17 @@ private:
     double contactTime_;
     int count_;
 };
+
+/// The overlap named in the warning "warning: the largest overlap is <x> of a particle diameter",
+/// or NaN if there is no such warning.
+double warnedOverlap(const std::string& messages) {
+    const std::string prefix = "warning: the largest overlap is ";
+    const auto start = messages.find(prefix);
+    if (start == std::string::npos) {
+        return std::numeric_limits<double>::quiet_NaN();
+    }
+    return std::stod(messages.substr(start + prefix.size()));
+}
 } // namespace
 
 TEST(SoftContacts, OverlapsAboveTenPercentOfADiameterAreWarnedAbout) {
@@ -45,8 +58,11 @@ TEST(SoftContacts, OverlapsAboveTenPercentOfADiameterAreWarnedAbout) {
     ::testing::internal::CaptureStderr();
     const int status = column.solve();
     const std::string messages = ::testing::internal::GetCapturedStderr();
-    EXPECT_NE(messages.find("largest overlap"), std::string::npos) << messages;
-    EXPECT_NE(status, 0) << "an overlap this large must also stop the run";
+    // The warning (not only the blow-up message) names the largest overlap, above 0.1 d.
+    const double warned = warnedOverlap(messages);
+    EXPECT_GT(warned, 0.1) << messages;
+    EXPECT_EQ(status, 3) << "an overlap this large must also stop the run";
+    EXPECT_NE(messages.find("runaway overlap"), std::string::npos) << messages;
 }
 
 TEST(SoftContacts, ModerateOverlapsRunWithoutWarning) {
@@ -72,7 +88,11 @@ TEST(SoftContacts, SomewhatSoftContactsWarnButRun) {
     const double largest = column.contactStatistics().maxRelativeOverlap;
     std::printf("[ measured ] largest overlap %.4f of d\n", largest);
     EXPECT_GT(largest, 0.1);
-    EXPECT_NE(messages.find("largest overlap"), std::string::npos) << messages;
+    // The warning names the largest overlap at the check that first saw it above 0.1 d.
+    const double warned = warnedOverlap(messages);
+    std::printf("[ measured ] warned overlap %.4f of d\n", warned);
+    EXPECT_GT(warned, 0.1) << messages;
+    EXPECT_LT(warned, 0.5) << messages;
     EXPECT_EQ(status, 0) << messages;
     EXPECT_LT(largest, 0.5);
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 using namespace janssen;
 
@@ -169,5 +171,132 @@ TEST(TimeStep, NaNStopsTheRunWithCode3AndDumpsTheState) {
     EXPECT_TRUE(header) << text;
     EXPECT_EQ(dataRows, 5) << text;
     EXPECT_NE(text.find("nan"), std::string::npos) << text;
+    std::filesystem::remove_all(directory);
+}
+
+TEST(TimeStep, StrongDampingAtOneFifthOfTheContactTimeIsRefused) {
+    // e = 0.01: k/m = (pi^2 + ln^2 e)/tc^2 and gamma/m = -2 ln e / tc make the explicit step
+    // unstable above dt = 0.169 tc for a single contact (w^2 dt^2 + 2 c dt < 4), below tc/5. Half
+    // that limit is allowed: dt = tc/5 is refused with a message naming the stability limit and the
+    // species pair, dt = tc/12 (0.083 tc) is accepted.
+    auto scene = [](DPMBase& sim) {
+        const SpeciesIndex s = sim.species().add({"grain", 2500.0, makeLaw(1e-3, 0.01)});
+        sim.walls().emplace<InfiniteWall>("base", s, Vec3(0, 0, -1), Vec3(0, 0, 0));
+        sim.particles().add(Vec3(0, 0, 2e-3), 1e-3, s, 2500.0);
+    };
+    DPMBase tooLarge;
+    scene(tooLarge);
+    tooLarge.setTimeStepFraction(0.2);
+    std::string message;
+    try {
+        tooLarge.initialize();
+    } catch (const std::invalid_argument& error) {
+        message = error.what();
+    }
+    ASSERT_FALSE(message.empty()) << "dt = tc/5 at e = 0.01 was accepted";
+    EXPECT_NE(message.find("stability limit"), std::string::npos) << message;
+    EXPECT_NE(message.find("'grain'-'grain'"), std::string::npos) << message;
+
+    DPMBase accepted;
+    scene(accepted);
+    accepted.setTimeStepFraction(1.0 / 12.0);
+    EXPECT_NO_THROW(accepted.initialize());
+}
+
+namespace {
+/// Stiffness mode: k and gamma fixed by the mass of a 1 mm grain, so a grain of 0.1 mm (1/1000 of
+/// the mass) sees gamma/m 1000 times larger: overdamped (no contact time at all), and unstable
+/// at the big grains' dt = tc/50, where c dt = 1000 x 2 ln 2 / 50 = 27.7.
+LinearViscoelasticFrictionLaw stiffnessModeLaw() {
+    LinearViscoelasticFrictionLaw::Parameters p;
+    p.contactTime = 1e-3;
+    p.restitution = 0.5;
+    p.slidingFriction = 0.0;
+    p.stiffnessMode = StiffnessMode::ConstantStiffness;
+    p.referenceMass = 2500.0 * 4.0 / 3.0 * 3.14159265358979 * 1e-9;
+    return LinearViscoelasticFrictionLaw(p);
+}
+} // namespace
+
+TEST(TimeStep, OverdampedLightPairInStiffnessModeIsRefused) {
+    // The light grain's pairs have no contact time (overdamped), so the tc/5 rule alone would let
+    // them through; the stability limit refuses dt = tc/50 of the big grains.
+    DPMBase sim;
+    const SpeciesIndex s = sim.species().add({"grain", 2500.0, stiffnessModeLaw()});
+    sim.walls().emplace<InfiniteWall>("base", s, Vec3(0, 0, -1), Vec3(0, 0, 0));
+    sim.particles().add(Vec3(0, 0, 1e-3), 1e-3, s, 2500.0);
+    sim.particles().add(Vec3(5e-3, 0, 1e-4), 1e-4, s, 2500.0);
+    EXPECT_FALSE(std::isfinite(sim.species().pairLaw(s, s).contactTime(sim.particles().mass[1])));
+    sim.setTimeStep(1e-3 / 50.0);
+    EXPECT_THROW(sim.initialize(), std::invalid_argument);
+}
+
+namespace {
+/// Big grains resting on a base at a stable dt; at step 100 a 0.1 mm grain is put on the base with
+/// a big grain resting on it, exactly above it, so that it cannot escape sideways. The time step
+/// was checked at initialisation, before the light grain existed, so its contacts run at an
+/// unstable step. CSV every step.
+class LateLightGrain : public DPMBase {
+public:
+    void setupInitialConditions() override {
+        const SpeciesIndex s = species().add({"grain", 2500.0, stiffnessModeLaw()});
+        walls().emplace<InfiniteWall>("base", s, Vec3(0, 0, -1), Vec3(0, 0, 0));
+        for (int i = 0; i < 3; ++i) {
+            particles().add(Vec3(3e-3 * i, 0, 1e-3), 1e-3, s, 2500.0);
+        }
+        setStabilityCheckInterval(100);
+    }
+    void actionsBeforeTimeStep() override {
+        if (step() == 100) {
+            particles().add(Vec3(0.02, 0, 0.99e-4), 1e-4, 0, 2500.0);
+            particles().add(Vec3(0.02, 0, 1.197e-3), 1e-3, 0, 2500.0);
+        }
+    }
+    std::string dumpPath() const { return stateDumpPath(); }
+};
+} // namespace
+
+TEST(TimeStep, UnstableStepStopsWithCode3AndNeverWritesNaN) {
+    // Through the command line with a CSV row every step: the run stops with exit code 3, names the
+    // blow-up on stderr, dumps the state, and its CSV (every row written) holds only finite numbers.
+    std::string pattern = (std::filesystem::temp_directory_path() / "janssen_unstable_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
+    const std::filesystem::path directory = pattern;
+    LateLightGrain sim;
+    std::vector<std::string> arguments{
+        "late-light-grain", "--output", directory.string(),         "--set", "time.max=0.1",          "--set",
+        "time.step=2e-5",   "--set",    "output.csv_interval=2e-5", "--set", "output.progress=false", "--set",
+        "output.name=late"};
+    std::vector<char*> argv;
+    for (auto& argument : arguments) {
+        argv.push_back(argument.data());
+    }
+    ::testing::internal::CaptureStderr();
+    const int status = sim.solve(static_cast<int>(argv.size()), argv.data());
+    const std::string messages = ::testing::internal::GetCapturedStderr();
+    std::printf("[ measured ] stopped at step %llu: %s\n", static_cast<unsigned long long>(sim.step()),
+                messages.c_str());
+    EXPECT_EQ(status, 3) << messages;
+    EXPECT_NE(messages.find("numerical blow-up"), std::string::npos) << messages;
+    EXPECT_NE(messages.find("state dumped to"), std::string::npos) << messages;
+    EXPECT_TRUE(std::filesystem::exists(sim.dumpPath())) << sim.dumpPath();
+    EXPECT_LT(sim.step(), 1000u) << "detected within a few check intervals";
+
+    std::ifstream csv(directory / "late.csv");
+    ASSERT_TRUE(csv.good()) << "no CSV written";
+    std::string line;
+    int rows = 0;
+    std::getline(csv, line); // header
+    while (std::getline(csv, line)) {
+        if (line.empty() || line[0] == '#') {
+            continue;
+        }
+        ++rows;
+        std::stringstream cells(line);
+        for (std::string cell; std::getline(cells, cell, ',');) {
+            EXPECT_TRUE(std::isfinite(std::stod(cell))) << "row " << rows << ": " << line;
+        }
+    }
+    EXPECT_GE(rows, 100) << "the rows before the light grain came";
     std::filesystem::remove_all(directory);
 }
