@@ -24,7 +24,9 @@ inside the common W range, and compared: RMS and maximum of F / F_ref - 1. The r
 scores zero; its own noise is estimated from the scatter of its rows about a straight line in
 each bin (a deviation below about twice that is not resolved). Because single bins are noisy, each
 run's classical Janssen kappa (janssen_fit.py, H0 = box.model_height) is also fitted, and its
-relative change from the reference's kappa reported: one number from the whole stroke.
+relative change from the reference's kappa reported: one number from the whole stroke. The
+"systematic" deviation is the RMS with the two runs' expected bin noise taken out in quadrature.
+A setting is "within X %" when both its systematic deviation and its kappa change are.
 
 Output (PREFIX from -o): PREFIX.csv (one row per case), PREFIX_pareto.png (CPU time against the RMS
 deviation), PREFIX_overlays.png (F_base(W) of each group), and a summary on stdout: per group the
@@ -201,13 +203,18 @@ def compare_to_reference(title, members, reference, bin_width):
     kappa_ref, _ = classical_kappa(reference)
     for case in members:
         kappa, kappa_err = classical_kappa(case)
+        own_noise = bin_noise(case, bin_width)
         w, f, _ = binned_curve(case, bin_width)
         inside = (w_ref >= w.min()) & (w_ref <= w.max())
         if inside.sum() < 2:
             raise jf.JanssenInputError(f"case '{case.name}' and its reference '{reference.name}' share less "
                                        "than two W bins")
         deviation = np.interp(w_ref[inside], w, f) / f_ref[inside] - 1.0
-        case.deviations[title] = dict(reference=reference.name, rms_deviation=float(np.sqrt(np.mean(deviation ** 2))),
+        rms = float(np.sqrt(np.mean(deviation ** 2)))
+        # What the scatter of the two runs' bin means alone would give, taken out in quadrature.
+        expected_from_noise = 0.0 if case is reference else math.hypot(noise, own_noise)
+        systematic = math.sqrt(max(0.0, rms ** 2 - expected_from_noise ** 2)) if math.isfinite(expected_from_noise) else rms
+        case.deviations[title] = dict(reference=reference.name, rms_deviation=rms, systematic_deviation=systematic,
                                       max_deviation=float(np.max(np.abs(deviation))), reference_noise=noise,
                                       compared_from=float(w_ref[inside].min()),
                                       compared_to=float(w_ref[inside].max()), kappa=kappa, kappa_err=kappa_err,
@@ -257,7 +264,7 @@ def analyse(cases):
 CSV_COLUMNS = ("case", "group", "reference", "contact_time", "step_fraction", "wall_velocity", "protocol", "width",
                "particles", "steps", "particle_timesteps", "wall_time_s", "cpu_time_s",
                "particle_timesteps_per_cpu_s", "max_overlap", "mean_overlap", "F_base_over_weight",
-               "rms_deviation", "max_deviation", "reference_noise", "compared_from", "compared_to", "kappa",
+               "rms_deviation", "systematic_deviation", "max_deviation", "reference_noise", "compared_from", "compared_to", "kappa",
                "kappa_err", "kappa_deviation")
 
 
@@ -281,14 +288,19 @@ def _format(value):
 
 def cheapest_within(title, members, tolerance):
     """The cheapest (CPU time) member whose RMS deviation is within the tolerance, or None."""
-    good = [c for c in members if c.deviations.get(title, {}).get("rms_deviation", math.inf) <= tolerance]
+    def within(case):
+        d = case.deviations.get(title, {})
+        kappa_change = abs(d.get("kappa_deviation", 0.0))
+        return d.get("systematic_deviation", d.get("rms_deviation", math.inf)) <= tolerance and not kappa_change > tolerance
+
+    good = [c for c in members if within(c)]
     return min(good, key=lambda c: c.results["cpu_time_s"]) if good else None
 
 
 def print_summary(cases, groups, protocols, out=None):
     out = out or sys.stdout
     print(f"{'case':<22} {'group':<22} {'CPU s':>8} {'pts/CPU s':>10} {'max ovl':>8} {'F/Mg':>7} "
-          f"{'RMS dev':>8} {'max dev':>8} {'kappa':>14} {'dkappa':>7}", file=out)
+          f"{'RMS dev':>8} {'syst.':>7} {'max dev':>8} {'kappa':>14} {'dkappa':>7}", file=out)
     for group_title in [g.title for g in GROUPS] + ["fill protocol", ""]:
         for case in cases.values():
             if group_title not in case.deviations and (group_title or case.deviations):
@@ -296,7 +308,8 @@ def print_summary(cases, groups, protocols, out=None):
             r, d = case.results, case.deviations.get(group_title, {})
             print(f"{case.name:<22} {group_title or '-':<22} {r['cpu_time_s']:8.1f} "
                   f"{r['particle_timesteps_per_cpu_s']:10.3g} {r['max_overlap']:8.2%} {r['F_base_over_weight']:7.4f} "
-                  f"{d.get('rms_deviation', math.nan):8.2%} {d.get('max_deviation', math.nan):8.2%} "
+                  f"{d.get('rms_deviation', math.nan):8.2%} {d.get('systematic_deviation', math.nan):7.2%} "
+                  f"{d.get('max_deviation', math.nan):8.2%} "
                   f"{d.get('kappa', math.nan):7.4f}+-{d.get('kappa_err', math.nan):.4f} "
                   f"{d.get('kappa_deviation', math.nan):7.2%}", file=out)
     print(file=out)
@@ -310,7 +323,7 @@ def print_summary(cases, groups, protocols, out=None):
             best = cheapest_within(title, members, tolerance)
             text = (f"{best.name} ({group.key} = {best.setting(group.key):g}, {best.results['cpu_time_s']:.0f} s CPU)"
                     if best else "none")
-            print(f"  cheapest within {tolerance:.0%} RMS: {text}", file=out)
+            print(f"  cheapest within {tolerance:.0%}: {text}", file=out)
     for width, by_protocol in sorted(protocols.items()):
         text = ", ".join(f"{p}: F/Mg = {c.results['F_base_over_weight']:.3f}" for p, c in sorted(by_protocol.items()))
         print(f"fill protocol at W = {width} m: {text}", file=out)

@@ -70,7 +70,7 @@ def test_cheapest_setting_within_tolerance(tmp_path, capsys):
     write_case(sweep, "v0.5", scale=1.2, cpu_time=2.0, wall__velocity=0.5)
     assert trade_study.main([sweep, "-o", str(tmp_path / "study"), "--no-plots"]) == 0
     out = capsys.readouterr().out
-    assert "cheapest within 2% RMS: v0.1" in out
+    assert "cheapest within 2%: v0.1" in out
     assert "tau_w = d / v_w equals it at v_w = 0.157 m/s" in out
 
 
