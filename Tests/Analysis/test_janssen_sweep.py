@@ -120,7 +120,8 @@ def test_cases_run_after_their_dependencies_and_complete_cases_are_skipped(fake)
     assert alone < bed_end
     done = (folder / "out" / "v0.1" / "done").read_text().splitlines()
     assert done[0] == "exit_code 0" and done[1].startswith("wall_time_s ")
-    assert done[3].startswith("command ") and "wall.velocity=0.1" in done[3]
+    assert done[2].startswith("cpu_time_s ") and float(done[2].split()[1]) >= 0.0
+    assert done[4].startswith("command ") and "wall.velocity=0.1" in done[4]
     assert "fake driver running v0.1" in (folder / "out" / "v0.1" / "run.log").read_text()
     # A second run finds every case complete and starts nothing.
     count = len(log)
