@@ -28,7 +28,8 @@ relative change from the reference's kappa reported: one number from the whole s
 "systematic" deviation is the RMS with the two runs' expected bin noise taken out in quadrature.
 A setting is "within X %" when both its systematic deviation and its kappa change are.
 
-Output (PREFIX from -o): PREFIX.csv (one row per case), PREFIX_pareto.png (CPU time against the RMS
+Output (PREFIX from -o): PREFIX.csv (one row per case and group), PREFIX.md (the same as a
+Markdown table), PREFIX_pareto.png (CPU time against the RMS
 deviation), PREFIX_overlays.png (F_base(W) of each group), and a summary on stdout: per group the
 cheapest setting within 2 % and 5 % RMS of its reference, and the quasistatic criterion of the
 paper's Sec. III D (tau_w = d / v_w against tau_g = sqrt(2 d / g)). Bad input (no such folder, no
@@ -301,17 +302,15 @@ def print_summary(cases, groups, protocols, out=None):
     out = out or sys.stdout
     print(f"{'case':<22} {'group':<22} {'CPU s':>8} {'pts/CPU s':>10} {'max ovl':>8} {'F/Mg':>7} "
           f"{'RMS dev':>8} {'syst.':>7} {'max dev':>8} {'kappa':>14} {'dkappa':>7}", file=out)
-    for group_title in [g.title for g in GROUPS] + ["fill protocol", ""]:
-        for case in cases.values():
-            if group_title not in case.deviations and (group_title or case.deviations):
-                continue
-            r, d = case.results, case.deviations.get(group_title, {})
-            print(f"{case.name:<22} {group_title or '-':<22} {r['cpu_time_s']:8.1f} "
-                  f"{r['particle_timesteps_per_cpu_s']:10.3g} {r['max_overlap']:8.2%} {r['F_base_over_weight']:7.4f} "
-                  f"{d.get('rms_deviation', math.nan):8.2%} {d.get('systematic_deviation', math.nan):7.2%} "
-                  f"{d.get('max_deviation', math.nan):8.2%} "
-                  f"{d.get('kappa', math.nan):7.4f}+-{d.get('kappa_err', math.nan):.4f} "
-                  f"{d.get('kappa_deviation', math.nan):7.2%}", file=out)
+    ungrouped = [("", c) for c in cases.values() if not c.deviations]
+    for group_title, case in ordered_memberships(cases) + ungrouped:
+        r, d = case.results, case.deviations.get(group_title, {})
+        print(f"{case.name:<22} {group_title or '-':<22} {r['cpu_time_s']:8.1f} "
+              f"{r['particle_timesteps_per_cpu_s']:10.3g} {100 * r['max_overlap']:7.3g}% {r['F_base_over_weight']:7.4f} "
+              f"{d.get('rms_deviation', math.nan):8.2%} {d.get('systematic_deviation', math.nan):7.2%} "
+              f"{d.get('max_deviation', math.nan):8.2%} "
+              f"{d.get('kappa', math.nan):7.4f}+-{d.get('kappa_err', math.nan):.4f} "
+              f"{d.get('kappa_deviation', math.nan):7.2%}", file=out)
     print(file=out)
     for title, (group, members, reference) in groups.items():
         noise = reference.deviations[title].get("reference_noise", math.nan)
@@ -338,6 +337,35 @@ def print_summary(cases, groups, protocols, out=None):
             v = case.setting("wall.velocity")
             print(f"  v_w = {v:g} m/s: tau_w / tau_g = {diameter / v / tau_g:7.2f}, RMS deviation "
                   f"{case.deviations['wall velocity']['rms_deviation']:.2%}", file=out)
+
+
+def ordered_memberships(cases):
+    """(group title, case) for every case of every group, the groups in GROUPS order, each sorted
+    by its knob (the fill protocol by width, then protocol)."""
+    result = []
+    for group in GROUPS:
+        members = [c for c in cases.values() if group.title in c.deviations]
+        result += [(group.title, c) for c in sorted(members, key=lambda c: c.setting(group.key))]
+    protocol = [c for c in cases.values() if "fill protocol" in c.deviations]
+    result += [("fill protocol", c) for c in sorted(protocol, key=lambda c: (c.results["width"], c.results["protocol"]))]
+    return result
+
+
+def write_markdown(cases, path):
+    """The per-case table as Markdown, for Documentation/SpeedAccuracy.md."""
+    lines = ["| case | knob | CPU s | particle-steps / CPU s | largest overlap / d | mean overlap / d | F_base / M g "
+             "| RMS dev. | systematic | kappa | kappa change |", "|" + " --- |" * 11]
+    for group_title, case in ordered_memberships(cases):
+        r, d = case.results, case.deviations[group_title]
+        reference = " (reference)" if d.get("reference") == case.name else ""
+        kappa = (f"{d['kappa']:.4f} +- {d['kappa_err']:.4f}" if math.isfinite(d.get("kappa", math.nan)) else "-")
+        change = f"{d['kappa_deviation']:+.1%}" if math.isfinite(d.get("kappa_deviation", math.nan)) else "-"
+        lines.append(f"| {case.name}{reference} | {group_title} | {r['cpu_time_s']:.0f} | "
+                     f"{r['particle_timesteps_per_cpu_s']:.3g} | {100 * r['max_overlap']:.3g} % | {100 * r['mean_overlap']:.3g} % | "
+                     f"{r['F_base_over_weight']:.3f} | {d['rms_deviation']:.1%} | "
+                     f"{d.get('systematic_deviation', d['rms_deviation']):.1%} | {kappa} | {change} |")
+    with open(path, "w") as stream:
+        stream.write("\n".join(lines) + "\n")
 
 
 def plot(cases, groups, prefix):
@@ -401,10 +429,11 @@ def main(argv=None):
         if os.path.dirname(prefix):
             os.makedirs(os.path.dirname(prefix), exist_ok=True)
         write_csv(cases, prefix + ".csv")
+        write_markdown(cases, prefix + ".md")
         print_summary(cases, groups, protocols)
         if not args.no_plots:
             plot(cases, groups, prefix)
-        print(f"wrote {prefix}.csv" + ("" if args.no_plots else f", {prefix}_pareto.png, {prefix}_overlays.png"))
+        print(f"wrote {prefix}.csv, {prefix}.md" + ("" if args.no_plots else f", {prefix}_pareto.png, {prefix}_overlays.png"))
     except (jf.JanssenInputError, OSError, KeyError, configparser.Error) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
