@@ -5,9 +5,21 @@
 /// timed), then several repeats of a fixed number of steps are timed; the figure of merit is
 /// particle-timesteps per second = N x steps / wall-clock seconds, and the last line is
 /// `particle-timesteps/s: <median>`.
+///
+/// `--compare base,frictionless,vtk100,cg100` times several variants of the same bed in one
+/// process, alternating one repeat of each in turn, so that they share the machine's noise (each
+/// variant has its own copy of the bed). A variant is `base` (the bed as above), `frictionless`
+/// (mu = mu_w = 0: the frictionless contact kernels, no rotation), `vtk<N>` (a VTK frame every N
+/// steps into --scratch), or `cg<N>` (a coarse-grained vertical stress profile every N steps).
+/// `--micro` times two parts of a step in isolation on the bed: the rotational half of the kicks,
+/// and the per-wall force and torque sums in the wall-contact loop.
 
+#include "CG/CoarseGraining.h"
 #include "DPMBase.h"
 #include "IO/RestartFile.h"
+#include "IO/VtkWriter.h"
+#include "Integration/VelocityVerlet.h"
+#include "Interactions/ContactKernels.h"
 #include "Particles/RandomInsertion.h"
 
 #include <boost/program_options.hpp>
@@ -17,7 +29,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace po = boost::program_options;
@@ -38,7 +54,42 @@ struct BenchmarkSettings {
     double wallVelocity = 0.0;      ///< > 0: the x = W wall moves out at this speed while timing
     std::string lammpsData;         ///< write the settled bed as a LAMMPS data file and stop
     std::uint64_t sortInterval = 0; ///< renumber the particles by cell every this many steps
+    std::string compare = "base";   ///< comma-separated variants, timed alternately
+    std::string scratch = "settled-bed-benchmark-scratch"; ///< folder for VTK frames
+    bool micro = false;                                    ///< time the kick and wall-sum parts
+    double frictionlessSettle = 0.05; ///< [s] simulated before timing the frictionless variant
 };
+
+/// One way of running the bed: which features are on.
+struct Variant {
+    std::string name;
+    bool friction = true;
+    std::uint64_t vtkEvery = 0; ///< steps between VTK frames; 0 = none
+    std::uint64_t cgEvery = 0;  ///< steps between CG profiles; 0 = none
+};
+
+Variant parseVariant(const std::string& name) {
+    Variant variant;
+    variant.name = name;
+    auto every = [&](std::size_t prefix) {
+        const std::uint64_t steps = std::stoull(name.substr(prefix));
+        if (steps == 0) {
+            throw std::invalid_argument("variant '" + name + "': the interval must be at least one step");
+        }
+        return steps;
+    };
+    if (name == "base") {
+    } else if (name == "frictionless") {
+        variant.friction = false;
+    } else if (name.rfind("vtk", 0) == 0) {
+        variant.vtkEvery = every(3);
+    } else if (name.rfind("cg", 0) == 0) {
+        variant.cgEvery = every(2);
+    } else {
+        throw std::invalid_argument("unknown variant '" + name + "' (base, frictionless, vtk<N>, cg<N>)");
+    }
+    return variant;
+}
 
 /// The bed as a LAMMPS data file (atom_style sphere: id type diameter density x y z), so that
 /// Tests/Benchmarks/lammps runs the very same configuration.
@@ -67,14 +118,15 @@ void writeLammpsData(const std::string& path, const ParticleHandler& particles, 
 
 class PaperBed : public DPMBase {
 public:
-    explicit PaperBed(const BenchmarkSettings& settings) : settings_(settings) {}
+    explicit PaperBed(const BenchmarkSettings& settings, bool friction = true)
+        : settings_(settings), friction_(friction) {}
 
     void setupInitialConditions() override {
         setName("settled-bed-benchmark");
         LinearViscoelasticFrictionLaw::Parameters law;
         law.contactTime = settings_.contactTime;
         law.restitution = 0.8;
-        law.slidingFriction = 0.5;
+        law.slidingFriction = friction_ ? 0.5 : 0.0;
         const auto glass = species().add({"glass", 2500.0, LinearViscoelasticFrictionLaw(law)});
         const auto wall = species().add({"wall", 0.0, LinearViscoelasticFrictionLaw(law)});
         species().setPairLaw(glass, wall, LinearViscoelasticFrictionLaw(law));
@@ -97,12 +149,97 @@ public:
 
 private:
     BenchmarkSettings settings_;
+    bool friction_;
 };
 
 double median(std::vector<double> values) {
     std::sort(values.begin(), values.end());
     const std::size_t n = values.size();
     return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+/// Times the rotational half of the kicks, and the per-wall force and torque sums of the wall
+/// loop, each alone, alternating the variant with and without them; prints each part's cost per
+/// step and as a fraction of a step (from `rate`, the bed's particle-timesteps/s).
+void timeStepParts(PaperBed& bed, const BenchmarkSettings& settings, double rate) {
+    const double stepSeconds = static_cast<double>(bed.particles().size()) / rate;
+    const double half = 0.5 * bed.timeStepSize();
+    ParticleHandler particles = bed.particles();
+    auto seconds = [](auto&& work) {
+        const auto start = std::chrono::steady_clock::now();
+        work();
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    auto report = [&](const char* what, std::vector<double> with, std::vector<double> without) {
+        const double perStep = (median(with) - median(without)) / static_cast<double>(settings.steps);
+        std::printf("micro: %s: %.3g us per step with, %.3g us without: %.3g us per step = %.2f %% of a "
+                    "step\n",
+                    what, 1e6 * median(with) / static_cast<double>(settings.steps),
+                    1e6 * median(without) / static_cast<double>(settings.steps), 1e6 * perStep,
+                    100.0 * perStep / stepSeconds);
+    };
+
+    // Two kicks per step, with and without the angular velocities.
+    std::vector<double> rotating, fixed;
+    for (std::size_t r = 0; r < settings.repeats; ++r) {
+        rotating.push_back(seconds([&] {
+            for (std::size_t s = 0; s < 2 * settings.steps; ++s) {
+                kickParticles(particles, s % 2 == 0 ? half : -half, true);
+            }
+        }));
+        fixed.push_back(seconds([&] {
+            for (std::size_t s = 0; s < 2 * settings.steps; ++s) {
+                kickParticles(particles, s % 2 == 0 ? half : -half, false);
+            }
+        }));
+    }
+    report("rotational kicks", rotating, fixed);
+
+    // The wall loop as InteractionHandler runs it, on candidate lists built the same way (within
+    // r + skin of the wall), with springs copied so that every pass sees the same state.
+    const double skin = bed.interactions().skin();
+    std::vector<std::vector<std::uint32_t>> candidates(bed.walls().size());
+    std::vector<std::vector<Vec3>> springs(bed.walls().size());
+    for (std::size_t w = 0; w < bed.walls().size(); ++w) {
+        for (std::uint32_t i = 0; i < particles.size(); ++i) {
+            if (bed.walls()[w].distance(particles.position[i]) < particles.radius[i] + skin) {
+                candidates[w].push_back(i);
+                springs[w].push_back(bed.interactions().wallSpring(w, i));
+            }
+        }
+    }
+    auto wallLoop = [&]<bool Accounting>() {
+        for (std::size_t s = 0; s < settings.steps; ++s) {
+            for (std::size_t w = 0; w < bed.walls().size(); ++w) {
+                const InfiniteWall& wall = bed.walls()[w];
+                Vec3 wallForce = Vec3::Zero();
+                Vec3 wallTorque = Vec3::Zero();
+                for (std::size_t k = 0; k < candidates[w].size(); ++k) {
+                    const std::uint32_t i = candidates[w][k];
+                    Vec3 spring = springs[w][k];
+                    const ContactForce contact =
+                        wallContactForce<true>(particles, i, wall, spring, bed.species(), bed.timeStepSize());
+                    if (!contact.touching) {
+                        continue;
+                    }
+                    particles.force[i] += contact.force;
+                    particles.torque[i] += contact.torqueOnFirst;
+                    if constexpr (Accounting) {
+                        const Vec3 contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
+                        wallForce -= contact.force;
+                        wallTorque -= (contactPoint - wall.origin()).cross(contact.force);
+                    }
+                }
+                particles.force[0] += 1e-300 * (wallForce + wallTorque); // keep the sums alive
+            }
+        }
+    };
+    std::vector<double> summed, unsummed;
+    for (std::size_t r = 0; r < settings.repeats; ++r) {
+        summed.push_back(seconds([&] { wallLoop.template operator()<true>(); }));
+        unsummed.push_back(seconds([&] { wallLoop.template operator()<false>(); }));
+    }
+    report("per-wall force and torque sums in the wall loop", summed, unsummed);
 }
 
 } // namespace
@@ -129,7 +266,17 @@ int main(int argc, char** argv) {
         "sort-interval", po::value(&settings.sortInterval)->default_value(0),
         "renumber the particles by linked cell every this many steps (0 = never; also once before timing)")(
         "export-lammps", po::value(&settings.lammpsData),
-        "write the settled bed as a LAMMPS data file and exit");
+        "write the settled bed as a LAMMPS data file and exit")(
+        "compare", po::value(&settings.compare)->default_value(settings.compare),
+        "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps)")(
+        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
+        "folder for the vtk<N> variants' frames")(
+        "micro", po::bool_switch(&settings.micro),
+        "also time the rotational kicks and the per-wall sums alone")(
+        "frictionless-settle",
+        po::value(&settings.frictionlessSettle)->default_value(settings.frictionlessSettle),
+        "simulated time [s] the frictionless variant re-settles before timing (without its springs the "
+        "bed first springs apart)");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -186,32 +333,113 @@ int main(int argc, char** argv) {
         "F_base/Mg = %.4f, threads %u\n",
         bed.particles().size(), bed.timeStepSize(), bed.particles().kineticEnergy(), stats.particleContacts,
         stats.wallContacts, stats.maxRelativeOverlap, -bed.walls()[0].force().z() / weight, settings.threads);
-    if (settings.sortInterval > 0) {
-        bed.setSortInterval(settings.sortInterval);
-        bed.interactions().sortParticlesByCell(bed.particles());
-        bed.refreshForces();
+    std::vector<Variant> variants;
+    try {
+        std::stringstream list(settings.compare);
+        for (std::string name; std::getline(list, name, ',');) {
+            variants.push_back(parseVariant(name));
+        }
+    } catch (const std::exception& error) {
+        std::cerr << "error: --compare: " << error.what() << "\n";
+        return 2;
+    }
+    if (variants.empty()) {
+        std::cerr << "error: --compare names no variant\n";
+        return 2;
+    }
+
+    // Each variant runs its own copy of the bed, with its own output.
+    struct Run {
+        Variant variant;
+        std::unique_ptr<PaperBed> bed;
+        std::optional<VtkTimeSeries> vtk;
+        std::optional<CoarseGraining> cg;
+        std::vector<double> rates;
+        std::size_t rebuilds = 0;
+        std::size_t outputs = 0;
+    };
+    std::vector<Run> runs;
+    const RestartData restart = readRestartFile(settings.bedFile);
+    for (const Variant& variant : variants) {
+        Run run;
+        run.variant = variant;
+        run.bed = std::make_unique<PaperBed>(settings, variant.friction);
+        PaperBed& copy = *run.bed;
+        copy.interactions().setThreadCount(settings.threads);
+        copy.setupInitialConditions();
+        applyRestart(restart, copy);
+        if (settings.sortInterval > 0) {
+            copy.setSortInterval(settings.sortInterval);
+            copy.interactions().sortParticlesByCell(copy.particles());
+            copy.refreshForces();
+        }
+        if (!variant.friction) {
+            const auto steps = static_cast<std::uint64_t>(settings.frictionlessSettle / copy.timeStepSize());
+            for (std::uint64_t s = 0; s < steps; ++s) {
+                copy.timeStep();
+            }
+        }
+        if (settings.wallVelocity > 0.0) {
+            copy.walls()[2].setConstantVelocity(Vec3(settings.wallVelocity, 0, 0), copy.time());
+        }
+        const AxisAlignedBox box{Vec3(0, 0, 0), Vec3(settings.width, settings.width, 0.1)};
+        if (variant.vtkEvery > 0) {
+            const std::filesystem::path folder = std::filesystem::path(settings.scratch) / variant.name;
+            std::filesystem::create_directories(folder);
+            run.vtk.emplace(folder, "bed", true);
+        }
+        if (variant.cgEvery > 0) {
+            run.cg.emplace(CGGrid(CGCoordinates::Z, box, {1, 1, 100}), GaussianFunction(2.5e-3));
+        }
+        runs.push_back(std::move(run));
     }
     if (settings.wallVelocity > 0.0) {
-        bed.walls()[2].setConstantVelocity(Vec3(settings.wallVelocity, 0, 0), bed.time());
         std::printf("moving wall: x = W moves out at %.3g m/s while timing\n", settings.wallVelocity);
     }
 
-    std::vector<double> rates;
-    const std::size_t rebuildsBefore = bed.interactions().rebuildCount();
+    // Alternate: repeat r of every variant, then repeat r + 1 of every variant.
+    const AxisAlignedBox clipBox{Vec3(0, 0, 0), Vec3(settings.width, settings.width, 0.1)};
+    double checksum = 0.0; // keeps the CG results alive
     for (std::size_t r = 0; r < settings.repeats; ++r) {
-        const auto start = std::chrono::steady_clock::now();
-        for (std::size_t s = 0; s < settings.steps; ++s) {
-            bed.timeStep();
+        for (Run& run : runs) {
+            PaperBed& sim = *run.bed;
+            const std::size_t rebuildsBefore = sim.interactions().rebuildCount();
+            const auto start = std::chrono::steady_clock::now();
+            for (std::size_t s = 0; s < settings.steps; ++s) {
+                sim.timeStep();
+                if (run.vtk && sim.step() % run.variant.vtkEvery == 0) {
+                    run.vtk->writeFrame(sim.time(), sim.particles(), sim.walls(), clipBox);
+                    ++run.outputs;
+                }
+                if (run.cg && sim.step() % run.variant.cgEvery == 0) {
+                    checksum += run.cg->evaluate(sim)[50].stress()(2, 2);
+                    ++run.outputs;
+                }
+            }
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            run.rates.push_back(static_cast<double>(settings.steps * sim.particles().size()) / seconds);
+            run.rebuilds += sim.interactions().rebuildCount() - rebuildsBefore;
+            std::printf("repeat %zu %s: %.4g particle-timesteps/s\n", r + 1, run.variant.name.c_str(),
+                        run.rates.back());
         }
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        rates.push_back(static_cast<double>(settings.steps * bed.particles().size()) / seconds);
-        std::printf("repeat %zu: %.4g particle-timesteps/s\n", r + 1, rates.back());
     }
-    const auto [lowest, highest] = std::minmax_element(rates.begin(), rates.end());
-    std::printf("list rebuilds during timing: %zu in %zu steps\n",
-                bed.interactions().rebuildCount() - rebuildsBefore, settings.repeats * settings.steps);
-    std::printf("spread: min %.4g, max %.4g\n", *lowest, *highest);
-    std::printf("particle-timesteps/s: %.4g\n", median(rates));
+    const double reference = median(runs.front().rates);
+    for (const Run& run : runs) {
+        const auto [lowest, highest] = std::minmax_element(run.rates.begin(), run.rates.end());
+        const auto runStats = run.bed->contactStatistics();
+        std::printf("%s: median %.4g (%.3f of %s), spread %.4g-%.4g, %zu outputs, %zu list rebuilds in %zu "
+                    "steps, contacts %zu + %zu wall\n",
+                    run.variant.name.c_str(), median(run.rates), median(run.rates) / reference,
+                    runs.front().variant.name.c_str(), *lowest, *highest, run.outputs, run.rebuilds,
+                    settings.repeats * settings.steps, runStats.particleContacts, runStats.wallContacts);
+    }
+    if (checksum == 12345.0) {
+        std::printf("(checksum)\n");
+    }
+    if (settings.micro) {
+        timeStepParts(*runs.front().bed, settings, reference);
+    }
+    std::printf("particle-timesteps/s: %.4g\n", reference);
     return 0;
 }
