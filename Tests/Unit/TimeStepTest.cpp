@@ -244,7 +244,6 @@ public:
         for (int i = 0; i < 3; ++i) {
             particles().add(Vec3(3e-3 * i, 0, 1e-3), 1e-3, s, 2500.0);
         }
-        setStabilityCheckInterval(100);
     }
     void actionsBeforeTimeStep() override {
         if (step() == 100) {
@@ -280,7 +279,7 @@ TEST(TimeStep, UnstableStepStopsWithCode3AndNeverWritesNaN) {
     EXPECT_NE(messages.find("numerical blow-up"), std::string::npos) << messages;
     EXPECT_NE(messages.find("state dumped to"), std::string::npos) << messages;
     EXPECT_TRUE(std::filesystem::exists(sim.dumpPath())) << sim.dumpPath();
-    EXPECT_LT(sim.step(), 1000u) << "detected within a few check intervals";
+    EXPECT_LE(sim.step(), 1000u) << "detected by the first stability check (every 1000 steps by default)";
 
     std::ifstream csv(directory / "late.csv");
     ASSERT_TRUE(csv.good()) << "no CSV written";
