@@ -57,7 +57,7 @@ struct BenchmarkSettings {
     std::string compare = "base";   ///< comma-separated variants, timed alternately
     std::string scratch = "settled-bed-benchmark-scratch"; ///< folder for VTK frames
     bool micro = false;                                    ///< time the kick and wall-sum parts
-    double frictionlessSettle = 0.05; ///< [s] simulated before timing the frictionless variant
+    double frictionlessSettle = 0.5; ///< [s] the frictionless variant settles (once, then cached)
 };
 
 /// One way of running the bed: which features are on.
@@ -208,7 +208,7 @@ void timeStepParts(PaperBed& bed, const BenchmarkSettings& settings, double rate
             }
         }
     }
-    auto wallLoop = [&]<bool Accounting>() {
+    auto wallLoop = [&]<bool Forces, bool Torques>() {
         for (std::size_t s = 0; s < settings.steps; ++s) {
             for (std::size_t w = 0; w < bed.walls().size(); ++w) {
                 const InfiniteWall& wall = bed.walls()[w];
@@ -224,9 +224,11 @@ void timeStepParts(PaperBed& bed, const BenchmarkSettings& settings, double rate
                     }
                     particles.force[i] += contact.force;
                     particles.torque[i] += contact.torqueOnFirst;
-                    if constexpr (Accounting) {
-                        const Vec3 contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
+                    if constexpr (Forces) {
                         wallForce -= contact.force;
+                    }
+                    if constexpr (Torques) {
+                        const Vec3 contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
                         wallTorque -= (contactPoint - wall.origin()).cross(contact.force);
                     }
                 }
@@ -234,12 +236,14 @@ void timeStepParts(PaperBed& bed, const BenchmarkSettings& settings, double rate
             }
         }
     };
-    std::vector<double> summed, unsummed;
+    std::vector<double> summed, forcesOnly, unsummed;
     for (std::size_t r = 0; r < settings.repeats; ++r) {
-        summed.push_back(seconds([&] { wallLoop.template operator()<true>(); }));
-        unsummed.push_back(seconds([&] { wallLoop.template operator()<false>(); }));
+        summed.push_back(seconds([&] { wallLoop.template operator()<true, true>(); }));
+        forcesOnly.push_back(seconds([&] { wallLoop.template operator()<true, false>(); }));
+        unsummed.push_back(seconds([&] { wallLoop.template operator()<false, false>(); }));
     }
     report("per-wall force and torque sums in the wall loop", summed, unsummed);
+    report("per-wall force sums alone", forcesOnly, unsummed);
 }
 
 } // namespace
@@ -275,8 +279,8 @@ int main(int argc, char** argv) {
         "also time the rotational kicks and the per-wall sums alone")(
         "frictionless-settle",
         po::value(&settings.frictionlessSettle)->default_value(settings.frictionlessSettle),
-        "simulated time [s] the frictionless variant re-settles before timing (without its springs the "
-        "bed first springs apart)");
+        "simulated time [s] the frictionless variant settles anew before its first timing (without friction "
+        "the bed is not at rest); the result is cached as <bed>-frictionless.restart");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -374,10 +378,28 @@ int main(int argc, char** argv) {
             copy.refreshForces();
         }
         if (!variant.friction) {
-            const auto steps = static_cast<std::uint64_t>(settings.frictionlessSettle / copy.timeStepSize());
-            for (std::uint64_t s = 0; s < steps; ++s) {
-                copy.timeStep();
+            // Without friction the bed is not at rest: it settles anew (once; the result is cached
+            // next to the bed file) so that it is timed as a settled frictionless bed.
+            std::string cached = settings.bedFile;
+            cached.insert(cached.rfind(".restart") == std::string::npos ? cached.size()
+                                                                        : cached.rfind(".restart"),
+                          "-frictionless");
+            if (std::filesystem::exists(cached)) {
+                copy.setupInitialConditions();
+                applyRestart(readRestartFile(cached), copy);
+            } else {
+                const auto steps =
+                    static_cast<std::uint64_t>(settings.frictionlessSettle / copy.timeStepSize());
+                for (std::uint64_t s = 0; s < steps; ++s) {
+                    copy.timeStep();
+                }
+                writeRestartFile(cached, copy, "");
             }
+            const auto settled = copy.contactStatistics();
+            std::printf(
+                "frictionless bed (%s): kinetic energy %.3g J, contacts %zu + %zu wall, F_base/Mg = %.4f\n",
+                cached.c_str(), copy.particles().kineticEnergy(), settled.particleContacts,
+                settled.wallContacts, -copy.walls()[0].force().z() / weight);
         }
         if (settings.wallVelocity > 0.0) {
             copy.walls()[2].setConstantVelocity(Vec3(settings.wallVelocity, 0, 0), copy.time());
