@@ -29,7 +29,7 @@ relative change from the reference's kappa reported: one number from the whole s
 A setting is "within X %" when both its systematic deviation and its kappa change are.
 
 Output (PREFIX from -o): PREFIX.csv (one row per case and group), PREFIX.md (the same as a
-Markdown table), PREFIX_pareto.png (CPU time against the RMS
+Markdown table), PREFIX_pareto.png (CPU time against the systematic
 deviation), PREFIX_overlays.png (F_base(W) of each group), and a summary on stdout: per group the
 cheapest setting within 2 % and 5 % RMS of its reference, and the quasistatic criterion of the
 paper's Sec. III D (tau_w = d / v_w against tau_g = sqrt(2 d / g)). Bad input (no such folder, no
@@ -380,7 +380,7 @@ def plot(cases, groups, prefix):
             continue
         chosen = [c for c in members if c is not reference]
         x = [c.results["cpu_time_s"] for c in chosen]
-        y = [max(c.deviations[title]["rms_deviation"], 1e-4) for c in chosen]
+        y = [max(c.deviations[title]["systematic_deviation"], 1e-3) for c in chosen]
         axes.scatter(x, y, marker=markers.get(title, "o"), s=40, label=f"{title} (ref. {reference.name})")
         for case, xi, yi in zip(chosen, x, y):
             axes.annotate(case.name, (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points")
@@ -388,7 +388,7 @@ def plot(cases, groups, prefix):
     axes.set_xscale("log")
     axes.set_yscale("log")
     axes.set_xlabel("CPU time of the run [s] (one core, 2-core shared machine)")
-    axes.set_ylabel("RMS relative deviation of F_base(W) from the group's reference")
+    axes.set_ylabel("systematic RMS deviation of F_base(W) from the reference\n(bin noise taken out; 0 drawn at 1e-3)")
     axes.set_title("Speed against accuracy: each knob against its most accurate setting", fontsize=10)
     axes.grid(alpha=0.3, which="both")
     axes.legend(fontsize=7)
