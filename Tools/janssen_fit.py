@@ -197,11 +197,16 @@ class DataSet:
 
     def setting(self, key, fallback=float("nan")):
         """A number of the resolved config, 'section.key' (fallback when the run has no such key)."""
-        section, option = key.split(".", 1)
-        try:
-            return self.config.getfloat(section, option)
-        except (configparser.Error, ValueError):
-            return fallback
+        return config_number(self.config, key, fallback)
+
+
+def config_number(config, key, fallback=float("nan")):
+    """A number of a resolved config, 'section.key' (fallback when there is no such number)."""
+    section, option = key.split(".", 1)
+    try:
+        return config.getfloat(section, option)
+    except (configparser.Error, ValueError):
+        return fallback
 
 
 def _read_table(path):

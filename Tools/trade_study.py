@@ -90,11 +90,7 @@ class Case:
     deviations: dict = field(default_factory=dict)  # group title -> deviation from that group's reference
 
     def setting(self, key, fallback=float("nan")):
-        section, option = key.split(".", 1)
-        try:
-            return self.config.getfloat(section, option)
-        except (configparser.Error, ValueError):
-            return fallback
+        return jf.config_number(self.config, key, fallback)
 
     @property
     def cpu_time(self):
