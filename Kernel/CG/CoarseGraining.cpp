@@ -125,23 +125,33 @@ void addParticles(FieldAccumulator<Function>& accumulator, const ParticleHandler
     }
 }
 
+/// The fields of one snapshot: every particle's mass, volume and momentum, then whatever
+/// addContacts(accumulator) adds (nothing for the particle fields alone).
+template <class AddContacts>
+CGFieldGrid accumulateSnapshot(const CGGrid& grid, const CGFunction& function, double time,
+                               const ParticleHandler& particles, AddContacts addContacts) {
+    CGFieldGrid result(grid, describe(function));
+    result.time = result.firstTime = result.lastTime = time;
+    std::visit(
+        [&](const auto& kernel) {
+            FieldAccumulator accumulator(grid, kernel, result.fields);
+            addParticles(accumulator, particles);
+            addContacts(accumulator);
+        },
+        function);
+    return result;
+}
+
 } // namespace
 
 CGFieldGrid CoarseGraining::evaluate(double time, const ParticleHandler& particles, const WallHandler& walls,
                                      const SpeciesHandler& species,
                                      const InteractionHandler& interactions) const {
-    CGFieldGrid result(grid_, describe(function_));
-    result.time = result.firstTime = result.lastTime = time;
-    std::visit(
-        [&](const auto& function) {
-            FieldAccumulator accumulator(grid_, function, result.fields);
-            addParticles(accumulator, particles);
-            interactions.forEachContact(particles, walls, species, [&](const ContactView& contact) {
-                accumulator.addContact(contact, particles, walls);
-            });
-        },
-        function_);
-    return result;
+    return accumulateSnapshot(grid_, function_, time, particles, [&](auto& accumulator) {
+        interactions.forEachContact(particles, walls, species, [&](const ContactView& contact) {
+            accumulator.addContact(contact, particles, walls);
+        });
+    });
 }
 
 CGFieldGrid CoarseGraining::evaluate(const DPMBase& simulation) const {
@@ -150,15 +160,7 @@ CGFieldGrid CoarseGraining::evaluate(const DPMBase& simulation) const {
 }
 
 CGFieldGrid CoarseGraining::evaluateParticles(double time, const ParticleHandler& particles) const {
-    CGFieldGrid result(grid_, describe(function_));
-    result.time = result.firstTime = result.lastTime = time;
-    std::visit(
-        [&](const auto& function) {
-            FieldAccumulator accumulator(grid_, function, result.fields);
-            addParticles(accumulator, particles);
-        },
-        function_);
-    return result;
+    return accumulateSnapshot(grid_, function_, time, particles, [](auto&) {});
 }
 
 } // namespace janssen
