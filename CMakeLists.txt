@@ -22,6 +22,12 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_library(janssen_options INTERFACE)
 target_compile_options(janssen_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
+# sqrt never sets errno here, so the compiler may use the square-root instruction without a check
+# and a library call for negative arguments, and vectorise it. It changes no result: IEEE sqrt is
+# correctly rounded either way.
+# No fused multiply-adds: every build (baseline, -march=native, the vector kernels' AVX clones)
+# then rounds the same way, so their trajectories agree bit for bit.
+target_compile_options(janssen_options INTERFACE -fno-math-errno -ffp-contract=off)
 if(JANSSEN_WARNINGS_AS_ERRORS)
     target_compile_options(janssen_options INTERFACE -Werror)
 endif()

@@ -1,5 +1,6 @@
 #include "Interactions/InteractionHandler.h"
 
+#include "Interactions/ContactBlocks.h"
 #include "Interactions/ContactKernels.h"
 #include "Interactions/NumericalInstability.h"
 #include "Interactions/TangentialSpring.h"
@@ -212,36 +213,68 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
 template <bool Friction>
 void InteractionHandler::computePairForces(ParticleHandler& particles, const SpeciesHandler& species,
                                            double timeStep) {
+    // Touching pairs are collected into blocks, evaluated by the vector kernel and added in list
+    // order (ContactBlocks.h); the others only have their springs cleared.
+    PairContactBlock& block = pairBlock_.front();
+    block.count = 0;
     const std::size_t n = particles.size();
     for (std::uint32_t i = 0; i < n; ++i) {
+        const Vec3 xi = particles.position[i];
+        const double ri = particles.radius[i];
         for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
-            addPairContact<Friction>(particles, i, pairs_.partner[e], pairs_.spring[e], species, timeStep);
+            const std::uint32_t j = pairs_.partner[e];
+            const Vec3 separation = xi - particles.position[j];
+            const double distanceSquared = separation.squaredNorm();
+            const double radiusSum = ri + particles.radius[j];
+            if (distanceSquared >= radiusSum * radiusSum) {
+                if constexpr (Friction) {
+                    pairs_.spring[e].setZero();
+                }
+                continue;
+            }
+            appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared, radiusSum,
+                                 pairs_.spring[e]);
+            if (block.full()) {
+                evaluatePairBlock(block, Friction, timeStep);
+                addPairBlock<Friction>(block, particles, pairs_.spring.data());
+            }
         }
+    }
+    if (block.count > 0) {
+        evaluatePairBlock(block, Friction, timeStep);
+        addPairBlock<Friction>(block, particles, pairs_.spring.data());
     }
 }
 
 template <bool Friction>
 void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandler& walls,
                                            const SpeciesHandler& species, double timeStep) {
+    WallContactBlock& block = wallBlock_.front();
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
         InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];
         Vec3 wallForce = Vec3::Zero();
         Vec3 wallTorque = Vec3::Zero();
+        block.count = 0;
         for (std::size_t k = 0; k < list.particle.size(); ++k) {
             const std::uint32_t i = list.particle[k];
-            const ContactForce contact =
-                wallContactForce<Friction>(particles, i, wall, list.spring[k], species, timeStep);
-            if (!contact.touching) {
+            const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
+            if (overlap <= 0.0) {
+                if constexpr (Friction) {
+                    list.spring[k].setZero();
+                }
                 continue;
             }
-            particles.force[i] += contact.force;
-            if constexpr (Friction) {
-                particles.torque[i] += contact.torqueOnFirst;
+            appendWallContact<Friction>(block, particles, species, wall, i, static_cast<std::uint32_t>(k),
+                                        overlap, list.spring[k]);
+            if (block.full()) {
+                evaluateWallBlock(block, wall, Friction, timeStep);
+                addWallBlock<Friction>(block, particles, list.spring.data(), wallForce, wallTorque);
             }
-            const Vec3 contactPoint = particles.position[i] - contact.armOfFirst * contact.normal;
-            wallForce -= contact.force;
-            wallTorque -= (contactPoint - wall.origin()).cross(contact.force);
+        }
+        if (block.count > 0) {
+            evaluateWallBlock(block, wall, Friction, timeStep);
+            addWallBlock<Friction>(block, particles, list.spring.data(), wallForce, wallTorque);
         }
         wall.addForce(wallForce, wallTorque);
     }

@@ -4,6 +4,7 @@
 /// tangential springs) and rebuilds them from linked cells when the skin criterion asks for it;
 /// springs survive every rebuild and vanish when their contact opens.
 
+#include "Interactions/ContactBlocks.h"
 #include "Interactions/ContactKernels.h"
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
@@ -144,6 +145,11 @@ private:
         }
     };
     std::vector<WallContactBuffer> wallBuffers_;
+
+    // Scratch blocks of the serial force loops (ContactBlocks.h); held in a vector so that they live
+    // on the heap (about 20 KiB each) and the handler stays copyable.
+    std::vector<PairContactBlock> pairBlock_ = std::vector<PairContactBlock>(1);
+    std::vector<WallContactBlock> wallBlock_ = std::vector<WallContactBlock>(1);
 
     double requestedSkin_ = 0.0;
     double skin_ = 0.0;

@@ -81,6 +81,8 @@ struct LinearViscoelasticFrictionLaw {
     double dampingPerMass() const { return dampingPerMass_; }
     /// True in ConstantContactTime mode: massScale is the reduced mass, not the reference mass.
     bool usesReducedMass() const { return usesReducedMass_; }
+    /// The mass scale of ConstantStiffness mode [kg] (unused in ConstantContactTime mode).
+    double referenceMass() const { return parameters_.referenceMass; }
     /// The Coulomb coefficient mu.
     double slidingFriction() const { return parameters_.slidingFriction; }
     /// kt / kn.

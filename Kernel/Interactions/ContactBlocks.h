@@ -1,0 +1,252 @@
+#pragma once
+/// \file ContactBlocks.h
+/// The contact laws of ContactKernels.h evaluated for a block of touching contacts at once, in a
+/// loop the compiler vectorises (structure of arrays, every branch turned into a select).
+///
+/// A step's force loop walks the neighbour list, gathers each touching pair's inputs into a block,
+/// evaluates the block in one vector loop, and adds the block's forces to the particles in list
+/// order. Each lane performs exactly the operations of pairContactForce / wallContactForce, in the
+/// same order and without contraction into fused multiply-adds, so the forces are bit for bit those
+/// of the scalar kernels (Tests/Unit/ContactBlocksTest.cpp checks it), and so are the particles'
+/// sums, whose order is unchanged. The scalar kernels remain the reference, used by the parallel
+/// loops' crossing pairs and by the analysis visitors.
+
+#include "Particles/ParticleHandler.h"
+#include "Species/SpeciesHandler.h"
+#include "Walls/InfiniteWall.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace janssen {
+
+/// The law constants of one contact, copied from its LinearViscoelasticFrictionLaw.
+struct ContactLawLanes {
+    /// Contacts per block: enough for the vector loop to pay, few enough that a block's arrays
+    /// (about 40 doubles per contact) stay in the level-1 cache.
+    static constexpr std::size_t capacity = 64;
+    alignas(64) double usesReducedMass[capacity];  ///< 1 if the mass scale is the effective mass, else 0
+    alignas(64) double referenceMass[capacity];    ///< the mass scale otherwise
+    alignas(64) double stiffnessPerMass[capacity]; ///< k per unit mass scale
+    alignas(64) double dampingPerMass[capacity];   ///< gamma per unit mass scale
+    alignas(64) double tangentialStiffnessRatio[capacity]; ///< kt / kn
+    alignas(64) double tangentialDampingRatio[capacity];   ///< gamma_t / gamma_n
+    alignas(64) double slidingFriction[capacity];          ///< Coulomb mu
+
+    /// Copies the constants of `law` into lane k.
+    void set(std::size_t k, const LinearViscoelasticFrictionLaw& law) {
+        usesReducedMass[k] = law.usesReducedMass() ? 1.0 : 0.0;
+        referenceMass[k] = law.referenceMass();
+        stiffnessPerMass[k] = law.stiffnessPerMass();
+        dampingPerMass[k] = law.dampingPerMass();
+        tangentialStiffnessRatio[k] = law.tangentialStiffnessRatio();
+        tangentialDampingRatio[k] = law.tangentialDampingRatio();
+        slidingFriction[k] = law.slidingFriction();
+    }
+};
+
+/// A block of touching particle pairs (i, j): their inputs, and after evaluatePairBlock the force
+/// on i (j feels minus it), the torques on i and j and the advanced springs.
+struct PairContactBlock {
+    static constexpr std::size_t capacity = ContactLawLanes::capacity; ///< contacts per block
+    std::size_t count = 0;                                             ///< contacts in the block now
+    std::uint32_t first[capacity];                                     ///< particle i
+    std::uint32_t second[capacity];                                    ///< particle j
+    std::uint32_t entry[capacity]; ///< the pair's index in the neighbour list (its spring)
+
+    alignas(64) double separationX[capacity];         ///< x_i - x_j, x
+    alignas(64) double separationY[capacity];         ///< the same, y
+    alignas(64) double separationZ[capacity];         ///< the same, z
+    alignas(64) double distanceSquared[capacity];     ///< |x_i - x_j|^2
+    alignas(64) double radiusSum[capacity];           ///< r_i + r_j
+    alignas(64) double radiusI[capacity];             ///< r_i
+    alignas(64) double radiusJ[capacity];             ///< r_j
+    alignas(64) double inverseMassSum[capacity];      ///< 1/m_i + 1/m_j
+    alignas(64) double velocityDifferenceX[capacity]; ///< v_i - v_j, x
+    alignas(64) double velocityDifferenceY[capacity]; ///< the same, y
+    alignas(64) double velocityDifferenceZ[capacity]; ///< the same, z
+    alignas(64) double angularVelocityIX[capacity];   ///< omega_i, x
+    alignas(64) double angularVelocityIY[capacity];   ///< the same, y
+    alignas(64) double angularVelocityIZ[capacity];   ///< the same, z
+    alignas(64) double angularVelocityJX[capacity];   ///< omega_j, x
+    alignas(64) double angularVelocityJY[capacity];   ///< the same, y
+    alignas(64) double angularVelocityJZ[capacity];   ///< the same, z
+    alignas(64) double springX[capacity];             ///< in: the stored spring; out: the advanced one
+    alignas(64) double springY[capacity];             ///< the same, y
+    alignas(64) double springZ[capacity];             ///< the same, z
+    ContactLawLanes law;                              ///< the law constants of each contact
+
+    alignas(64) double forceX[capacity];   ///< out: the force on i
+    alignas(64) double forceY[capacity];   ///< the same, y
+    alignas(64) double forceZ[capacity];   ///< the same, z
+    alignas(64) double torqueIX[capacity]; ///< out: the torque on i
+    alignas(64) double torqueIY[capacity]; ///< the same, y
+    alignas(64) double torqueIZ[capacity]; ///< the same, z
+    alignas(64) double torqueJX[capacity]; ///< out: the torque on j
+    alignas(64) double torqueJY[capacity]; ///< the same, y
+    alignas(64) double torqueJZ[capacity]; ///< the same, z
+
+    /// True when no further contact fits.
+    bool full() const { return count == capacity; }
+};
+
+/// A block of touching contacts between particles and one planar wall.
+struct WallContactBlock {
+    static constexpr std::size_t capacity = ContactLawLanes::capacity; ///< contacts per block
+    std::size_t count = 0;                                             ///< contacts in the block now
+    std::uint32_t particle[capacity];                                  ///< particle i
+    std::uint32_t entry[capacity]; ///< the contact's index in the wall's candidate list
+
+    alignas(64) double positionX[capacity];           ///< x_i, x
+    alignas(64) double positionY[capacity];           ///< the same, y
+    alignas(64) double positionZ[capacity];           ///< the same, z
+    alignas(64) double overlap[capacity];             ///< r_i - distance to the wall
+    alignas(64) double radius[capacity];              ///< r_i
+    alignas(64) double mass[capacity];                ///< m_i
+    alignas(64) double velocityDifferenceX[capacity]; ///< v_i - v_wall, x
+    alignas(64) double velocityDifferenceY[capacity]; ///< the same, y
+    alignas(64) double velocityDifferenceZ[capacity]; ///< the same, z
+    alignas(64) double angularVelocityX[capacity];    ///< omega_i, x
+    alignas(64) double angularVelocityY[capacity];    ///< the same, y
+    alignas(64) double angularVelocityZ[capacity];    ///< the same, z
+    alignas(64) double springX[capacity];             ///< in: the stored spring; out: the advanced one
+    alignas(64) double springY[capacity];             ///< the same, y
+    alignas(64) double springZ[capacity];             ///< the same, z
+    ContactLawLanes law;                              ///< the law constants of each contact
+
+    alignas(64) double forceX[capacity];      ///< out: the force on the particle
+    alignas(64) double forceY[capacity];      ///< the same, y
+    alignas(64) double forceZ[capacity];      ///< the same, z
+    alignas(64) double torqueX[capacity];     ///< out: the torque on the particle
+    alignas(64) double torqueY[capacity];     ///< the same, y
+    alignas(64) double torqueZ[capacity];     ///< the same, z
+    alignas(64) double wallTorqueX[capacity]; ///< out: (contact point - wall origin) x force
+    alignas(64) double wallTorqueY[capacity]; ///< the same, y
+    alignas(64) double wallTorqueZ[capacity]; ///< the same, z
+
+    /// True when no further contact fits.
+    bool full() const { return count == capacity; }
+};
+
+/// Appends the touching pair (i, j), entry e of the neighbour list, to the block. `separation` is
+/// x_i - x_j, as the caller's touch test computed it.
+template <bool Friction>
+[[gnu::always_inline]] inline void appendPair(PairContactBlock& b, const ParticleHandler& particles,
+                                              const SpeciesHandler& species, std::uint32_t i, std::uint32_t j,
+                                              std::uint32_t e, const Vec3& separation, double distanceSquared,
+                                              double radiusSum, const Vec3& spring) {
+    const std::size_t k = b.count++;
+    b.first[k] = i;
+    b.second[k] = j;
+    b.entry[k] = e;
+    b.separationX[k] = separation.x();
+    b.separationY[k] = separation.y();
+    b.separationZ[k] = separation.z();
+    b.distanceSquared[k] = distanceSquared;
+    b.radiusSum[k] = radiusSum;
+    b.radiusI[k] = particles.radius[i];
+    b.radiusJ[k] = particles.radius[j];
+    b.inverseMassSum[k] = particles.inverseMass[i] + particles.inverseMass[j];
+    const Vec3& vi = particles.velocity[i];
+    const Vec3& vj = particles.velocity[j];
+    b.velocityDifferenceX[k] = vi.x() - vj.x();
+    b.velocityDifferenceY[k] = vi.y() - vj.y();
+    b.velocityDifferenceZ[k] = vi.z() - vj.z();
+    if constexpr (Friction) {
+        const Vec3& wi = particles.angularVelocity[i];
+        const Vec3& wj = particles.angularVelocity[j];
+        b.angularVelocityIX[k] = wi.x();
+        b.angularVelocityIY[k] = wi.y();
+        b.angularVelocityIZ[k] = wi.z();
+        b.angularVelocityJX[k] = wj.x();
+        b.angularVelocityJY[k] = wj.y();
+        b.angularVelocityJZ[k] = wj.z();
+        b.springX[k] = spring.x();
+        b.springY[k] = spring.y();
+        b.springZ[k] = spring.z();
+    }
+    b.law.set(k, species.pairLaw(particles.species[i], particles.species[j]));
+}
+
+/// Adds an evaluated block to the particles in block order (+force and torque to i, -force and
+/// torque to j), stores the springs back into `springs` (the list's, by entry), and empties it.
+template <bool Friction>
+[[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, ParticleHandler& particles,
+                                                Vec3* springs) {
+    Vec3* force = particles.force.data();
+    Vec3* torque = particles.torque.data();
+    for (std::size_t k = 0; k < b.count; ++k) {
+        const std::uint32_t i = b.first[k];
+        const std::uint32_t j = b.second[k];
+        const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
+        force[i] += f;
+        force[j] -= f;
+        if constexpr (Friction) {
+            torque[i] += Vec3(b.torqueIX[k], b.torqueIY[k], b.torqueIZ[k]);
+            torque[j] += Vec3(b.torqueJX[k], b.torqueJY[k], b.torqueJZ[k]);
+            springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
+        }
+    }
+    b.count = 0;
+}
+
+/// Appends the touching contact of particle i with `wall` (entry e of the wall's candidate list).
+template <bool Friction>
+[[gnu::always_inline]] inline void appendWallContact(WallContactBlock& b, const ParticleHandler& particles,
+                                                     const SpeciesHandler& species, const InfiniteWall& wall,
+                                                     std::uint32_t i, std::uint32_t e, double overlap,
+                                                     const Vec3& spring) {
+    const std::size_t k = b.count++;
+    b.particle[k] = i;
+    b.entry[k] = e;
+    const Vec3& x = particles.position[i];
+    b.positionX[k] = x.x();
+    b.positionY[k] = x.y();
+    b.positionZ[k] = x.z();
+    b.overlap[k] = overlap;
+    b.radius[k] = particles.radius[i];
+    b.mass[k] = particles.mass[i];
+    const Vec3& v = particles.velocity[i];
+    b.velocityDifferenceX[k] = v.x() - wall.velocity().x();
+    b.velocityDifferenceY[k] = v.y() - wall.velocity().y();
+    b.velocityDifferenceZ[k] = v.z() - wall.velocity().z();
+    if constexpr (Friction) {
+        const Vec3& w = particles.angularVelocity[i];
+        b.angularVelocityX[k] = w.x();
+        b.angularVelocityY[k] = w.y();
+        b.angularVelocityZ[k] = w.z();
+        b.springX[k] = spring.x();
+        b.springY[k] = spring.y();
+        b.springZ[k] = spring.z();
+    }
+    b.law.set(k, species.pairLaw(particles.species[i], wall.species()));
+}
+
+/// Adds an evaluated wall block to its particles in block order, subtracts its forces and torques
+/// from the wall's running totals, stores the springs back, and empties it.
+template <bool Friction>
+[[gnu::always_inline]] inline void addWallBlock(WallContactBlock& b, ParticleHandler& particles,
+                                                Vec3* springs, Vec3& wallForce, Vec3& wallTorque) {
+    for (std::size_t k = 0; k < b.count; ++k) {
+        const std::uint32_t i = b.particle[k];
+        const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
+        particles.force[i] += f;
+        if constexpr (Friction) {
+            particles.torque[i] += Vec3(b.torqueX[k], b.torqueY[k], b.torqueZ[k]);
+            springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
+        }
+        wallForce -= f;
+        wallTorque -= Vec3(b.wallTorqueX[k], b.wallTorqueY[k], b.wallTorqueZ[k]);
+    }
+    b.count = 0;
+}
+
+/// Evaluates every contact of the block (the frictional law with rotation, or the frictionless
+/// one) and advances the springs by timeStep. Bit for bit pairContactForce<Friction>.
+void evaluatePairBlock(PairContactBlock& block, bool friction, double timeStep);
+
+/// The same for a wall block; `wall` gives the normal and origin. Bit for bit
+/// wallContactForce<Friction>, and the wall's torque as the serial wall loop computes it.
+void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall, bool friction, double timeStep);
+
+} // namespace janssen
