@@ -17,17 +17,43 @@ namespace janssen {
 
 namespace {
 
-/// The lanes' share of LinearViscoelasticFrictionLaw: k, gamma and the tangential constants.
+/// One contact's k and gamma.
 struct LaneLaw {
     double stiffness;
     double damping;
 };
 
-[[gnu::always_inline]] inline LaneLaw laneLaw(const ContactLawLanes& law, std::size_t k,
-                                              double effectiveMass) {
-    const double massScale = law.usesReducedMass[k] != 0.0 ? effectiveMass : law.referenceMass[k];
-    return {massScale * law.stiffnessPerMass[k], massScale * law.dampingPerMass[k]};
-}
+/// The law constants when every contact of the block shares one law: copied once into locals, so
+/// the vector loop broadcasts them.
+struct SharedLaw {
+    explicit SharedLaw(const LinearViscoelasticFrictionLaw& law)
+        : usesReducedMass(law.usesReducedMass() ? 1.0 : 0.0), referenceMass(law.referenceMass()),
+          stiffnessPerMass(law.stiffnessPerMass()), dampingPerMass(law.dampingPerMass()),
+          tangentialStiffnessRatio(law.tangentialStiffnessRatio()),
+          tangentialDampingRatio(law.tangentialDampingRatio()), slidingFriction(law.slidingFriction()) {}
+    LaneLaw normal(std::size_t, double effectiveMass) const {
+        const double massScale = usesReducedMass != 0.0 ? effectiveMass : referenceMass;
+        return {massScale * stiffnessPerMass, massScale * dampingPerMass};
+    }
+    double stiffnessRatio(std::size_t) const { return tangentialStiffnessRatio; }
+    double dampingRatio(std::size_t) const { return tangentialDampingRatio; }
+    double friction(std::size_t) const { return slidingFriction; }
+    double usesReducedMass; // 1 or 0, a double so that the select vectorises
+    double referenceMass, stiffnessPerMass, dampingPerMass, tangentialStiffnessRatio, tangentialDampingRatio,
+        slidingFriction;
+};
+
+/// The law constants of each contact, from the block's lanes.
+struct LawPerLane {
+    const ContactLawLanes& lanes;
+    LaneLaw normal(std::size_t k, double effectiveMass) const {
+        const double massScale = lanes.usesReducedMass[k] != 0.0 ? effectiveMass : lanes.referenceMass[k];
+        return {massScale * lanes.stiffnessPerMass[k], massScale * lanes.dampingPerMass[k]};
+    }
+    double stiffnessRatio(std::size_t k) const { return lanes.tangentialStiffnessRatio[k]; }
+    double dampingRatio(std::size_t k) const { return lanes.tangentialDampingRatio[k]; }
+    double friction(std::size_t k) const { return lanes.slidingFriction[k]; }
+};
 
 /// The tangential force of TangentialSpring.h's tangentialForce for one lane, its branches as
 /// selects; (sx, sy, sz) is the spring, advanced in place.
@@ -72,8 +98,8 @@ struct LaneVector {
     return {fx, fy, fz};
 }
 
-template <bool Friction>
-[[gnu::always_inline]] inline void evaluatePairs(PairContactBlock& b, double timeStep) {
+template <bool Friction, class Law>
+[[gnu::always_inline]] inline void evaluatePairs(PairContactBlock& b, const Law& laws, double timeStep) {
     const std::size_t count = b.count;
 #pragma omp simd
     for (std::size_t k = 0; k < count; ++k) {
@@ -82,7 +108,7 @@ template <bool Friction>
         const double ny = b.separationY[k] / distance;
         const double nz = b.separationZ[k] / distance;
         const double overlap = b.radiusSum[k] - distance;
-        const LaneLaw law = laneLaw(b.law, k, 1.0 / b.inverseMassSum[k]);
+        const LaneLaw law = laws.normal(k, 1.0 / b.inverseMassSum[k]);
         const double armI = b.radiusI[k] - 0.5 * overlap;
         if constexpr (Friction) {
             const double armJ = b.radiusJ[k] - 0.5 * overlap;
@@ -97,10 +123,8 @@ template <bool Friction>
             const double normalForce = law.stiffness * overlap - law.damping * normalVelocity;
             const LaneVector tangential = laneTangentialForce(
                 b.springX[k], b.springY[k], b.springZ[k], nx, ny, nz, vx - normalVelocity * nx,
-                vy - normalVelocity * ny, vz - normalVelocity * nz,
-                b.law.tangentialStiffnessRatio[k] * law.stiffness,
-                b.law.tangentialDampingRatio[k] * law.damping,
-                b.law.slidingFriction[k] * std::abs(normalForce), timeStep);
+                vy - normalVelocity * ny, vz - normalVelocity * nz, laws.stiffnessRatio(k) * law.stiffness,
+                laws.dampingRatio(k) * law.damping, laws.friction(k) * std::abs(normalForce), timeStep);
             b.forceX[k] = normalForce * nx + tangential.x;
             b.forceY[k] = normalForce * ny + tangential.y;
             b.forceZ[k] = normalForce * nz + tangential.z;
@@ -124,8 +148,8 @@ template <bool Friction>
     }
 }
 
-template <bool Friction>
-[[gnu::always_inline]] inline void evaluateWalls(WallContactBlock& b, const Vec3& wallNormal,
+template <bool Friction, class Law>
+[[gnu::always_inline]] inline void evaluateWalls(WallContactBlock& b, const Law& laws, const Vec3& wallNormal,
                                                  const Vec3& wallOrigin, double timeStep) {
     // n points from the wall into the particle: minus the wall's outward normal.
     const double nx = -wallNormal.x();
@@ -138,7 +162,7 @@ template <bool Friction>
 #pragma omp simd
     for (std::size_t k = 0; k < count; ++k) {
         const double overlap = b.overlap[k];
-        const LaneLaw law = laneLaw(b.law, k, b.mass[k]);
+        const LaneLaw law = laws.normal(k, b.mass[k]);
         const double arm = b.radius[k] - 0.5 * overlap;
         double fx;
         double fy;
@@ -155,10 +179,8 @@ template <bool Friction>
             const double normalForce = law.stiffness * overlap - law.damping * normalVelocity;
             const LaneVector tangential = laneTangentialForce(
                 b.springX[k], b.springY[k], b.springZ[k], nx, ny, nz, vx - normalVelocity * nx,
-                vy - normalVelocity * ny, vz - normalVelocity * nz,
-                b.law.tangentialStiffnessRatio[k] * law.stiffness,
-                b.law.tangentialDampingRatio[k] * law.damping,
-                b.law.slidingFriction[k] * std::abs(normalForce), timeStep);
+                vy - normalVelocity * ny, vz - normalVelocity * nz, laws.stiffnessRatio(k) * law.stiffness,
+                laws.dampingRatio(k) * law.damping, laws.friction(k) * std::abs(normalForce), timeStep);
             fx = normalForce * nx + tangential.x;
             fy = normalForce * ny + tangential.y;
             fz = normalForce * nz + tangential.z;
@@ -192,19 +214,29 @@ template <bool Friction>
 } // namespace
 
 JANSSEN_VECTOR_CLONES void evaluatePairBlock(PairContactBlock& block, bool friction, double timeStep) {
-    if (friction) {
-        evaluatePairs<true>(block, timeStep);
+    block.law.settle(block.count);
+    if (block.law.shared != nullptr) {
+        const SharedLaw law(*block.law.shared);
+        friction ? evaluatePairs<true>(block, law, timeStep) : evaluatePairs<false>(block, law, timeStep);
     } else {
-        evaluatePairs<false>(block, timeStep);
+        const LawPerLane law{block.law};
+        friction ? evaluatePairs<true>(block, law, timeStep) : evaluatePairs<false>(block, law, timeStep);
     }
 }
 
 JANSSEN_VECTOR_CLONES void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall, bool friction,
                                              double timeStep) {
-    if (friction) {
-        evaluateWalls<true>(block, wall.normal(), wall.origin(), timeStep);
+    block.law.settle(block.count);
+    const Vec3& n = wall.normal();
+    const Vec3& o = wall.origin();
+    if (block.law.shared != nullptr) {
+        const SharedLaw law(*block.law.shared);
+        friction ? evaluateWalls<true>(block, law, n, o, timeStep)
+                 : evaluateWalls<false>(block, law, n, o, timeStep);
     } else {
-        evaluateWalls<false>(block, wall.normal(), wall.origin(), timeStep);
+        const LawPerLane law{block.law};
+        friction ? evaluateWalls<true>(block, law, n, o, timeStep)
+                 : evaluateWalls<false>(block, law, n, o, timeStep);
     }
 }
 

@@ -20,11 +20,15 @@
 
 namespace janssen {
 
-/// The law constants of one contact, copied from its LinearViscoelasticFrictionLaw.
+/// The law of each contact of a block: one shared law when all contacts have the same (the usual
+/// case, a single grain species), otherwise each contact's constants copied into lanes.
 struct ContactLawLanes {
     /// Contacts per block: enough for the vector loop to pay, few enough that a block's arrays
     /// (about 40 doubles per contact) stay in the level-1 cache.
     static constexpr std::size_t capacity = 64;
+    const LinearViscoelasticFrictionLaw* laws[capacity]; ///< each contact's law, set by the gather
+    /// The law of every contact if they share one, else null (and the lanes below hold them).
+    const LinearViscoelasticFrictionLaw* shared = nullptr;
     alignas(64) double usesReducedMass[capacity];  ///< 1 if the mass scale is the effective mass, else 0
     alignas(64) double referenceMass[capacity];    ///< the mass scale otherwise
     alignas(64) double stiffnessPerMass[capacity]; ///< k per unit mass scale
@@ -33,15 +37,28 @@ struct ContactLawLanes {
     alignas(64) double tangentialDampingRatio[capacity];   ///< gamma_t / gamma_n
     alignas(64) double slidingFriction[capacity];          ///< Coulomb mu
 
-    /// Copies the constants of `law` into lane k.
-    void set(std::size_t k, const LinearViscoelasticFrictionLaw& law) {
-        usesReducedMass[k] = law.usesReducedMass() ? 1.0 : 0.0;
-        referenceMass[k] = law.referenceMass();
-        stiffnessPerMass[k] = law.stiffnessPerMass();
-        dampingPerMass[k] = law.dampingPerMass();
-        tangentialStiffnessRatio[k] = law.tangentialStiffnessRatio();
-        tangentialDampingRatio[k] = law.tangentialDampingRatio();
-        slidingFriction[k] = law.slidingFriction();
+    /// After laws[0, count) are set: finds whether they share one law, or copies them into lanes.
+    void settle(std::size_t count) {
+        shared = count > 0 ? laws[0] : nullptr;
+        for (std::size_t k = 1; k < count; ++k) {
+            if (laws[k] != shared) {
+                shared = nullptr;
+                break;
+            }
+        }
+        if (shared != nullptr) {
+            return;
+        }
+        for (std::size_t k = 0; k < count; ++k) {
+            const LinearViscoelasticFrictionLaw& law = *laws[k];
+            usesReducedMass[k] = law.usesReducedMass() ? 1.0 : 0.0;
+            referenceMass[k] = law.referenceMass();
+            stiffnessPerMass[k] = law.stiffnessPerMass();
+            dampingPerMass[k] = law.dampingPerMass();
+            tangentialStiffnessRatio[k] = law.tangentialStiffnessRatio();
+            tangentialDampingRatio[k] = law.tangentialDampingRatio();
+            slidingFriction[k] = law.slidingFriction();
+        }
     }
 };
 
@@ -52,13 +69,13 @@ struct PairContactBlock {
     std::size_t count = 0;                                             ///< contacts in the block now
     std::uint32_t first[capacity];                                     ///< particle i
     std::uint32_t second[capacity];                                    ///< particle j
-    std::uint32_t entry[capacity]; ///< the pair's index in the neighbour list (its spring)
+    std::uint32_t entry[capacity];                ///< the pair's index in the neighbour list (its spring)
+    alignas(64) double distanceSquared[capacity]; ///< |x_i - x_j|^2
+    alignas(64) double radiusSum[capacity];       ///< r_i + r_j
 
     alignas(64) double separationX[capacity];         ///< x_i - x_j, x
     alignas(64) double separationY[capacity];         ///< the same, y
     alignas(64) double separationZ[capacity];         ///< the same, z
-    alignas(64) double distanceSquared[capacity];     ///< |x_i - x_j|^2
-    alignas(64) double radiusSum[capacity];           ///< r_i + r_j
     alignas(64) double radiusI[capacity];             ///< r_i
     alignas(64) double radiusJ[capacity];             ///< r_j
     alignas(64) double inverseMassSum[capacity];      ///< 1/m_i + 1/m_j
@@ -128,14 +145,11 @@ struct WallContactBlock {
     bool full() const { return count == capacity; }
 };
 
-/// Appends the touching pair (i, j), entry e of the neighbour list, to the block. `separation` is
-/// x_i - x_j, as the caller's touch test computed it.
-template <bool Friction>
-[[gnu::always_inline]] inline void appendPair(PairContactBlock& b, const ParticleHandler& particles,
-                                              const SpeciesHandler& species, std::uint32_t i, std::uint32_t j,
-                                              std::uint32_t e, const Vec3& separation, double distanceSquared,
-                                              double radiusSum, const Vec3& spring) {
-    const std::size_t k = b.count++;
+/// Writes pair (i, j)'s index and geometry into the next free slot without taking it.
+[[gnu::always_inline]] inline void stagePair(PairContactBlock& b, std::uint32_t i, std::uint32_t j,
+                                             std::uint32_t e, const Vec3& separation, double distanceSquared,
+                                             double radiusSum) {
+    const std::size_t k = b.count;
     b.first[k] = i;
     b.second[k] = j;
     b.entry[k] = e;
@@ -144,6 +158,16 @@ template <bool Friction>
     b.separationZ[k] = separation.z();
     b.distanceSquared[k] = distanceSquared;
     b.radiusSum[k] = radiusSum;
+}
+
+/// Fills in the rest of slot k's inputs (radii, masses, velocities, the spring, the law) from the
+/// particles.
+template <bool Friction>
+[[gnu::always_inline]] inline void gatherPairInput(PairContactBlock& b, std::size_t k,
+                                                   const ParticleHandler& particles,
+                                                   const SpeciesHandler& species, const Vec3& spring) {
+    const std::uint32_t i = b.first[k];
+    const std::uint32_t j = b.second[k];
     b.radiusI[k] = particles.radius[i];
     b.radiusJ[k] = particles.radius[j];
     b.inverseMassSum[k] = particles.inverseMass[i] + particles.inverseMass[j];
@@ -165,7 +189,19 @@ template <bool Friction>
         b.springY[k] = spring.y();
         b.springZ[k] = spring.z();
     }
-    b.law.set(k, species.pairLaw(particles.species[i], particles.species[j]));
+    b.law.laws[k] = &species.pairLaw(particles.species[i], particles.species[j]);
+}
+
+/// Appends the touching pair (i, j), entry e of the neighbour list with spring `spring`, to the
+/// block. `separation` is x_i - x_j as the caller's touch test computed it.
+template <bool Friction>
+[[gnu::always_inline]] inline void appendPair(PairContactBlock& b, const ParticleHandler& particles,
+                                              const SpeciesHandler& species, std::uint32_t i, std::uint32_t j,
+                                              std::uint32_t e, const Vec3& separation, double distanceSquared,
+                                              double radiusSum, const Vec3& spring) {
+    stagePair(b, i, j, e, separation, distanceSquared, radiusSum);
+    gatherPairInput<Friction>(b, b.count, particles, species, spring);
+    ++b.count;
 }
 
 /// Adds an evaluated block to the particles in block order (+force and torque to i, -force and
@@ -190,7 +226,8 @@ template <bool Friction>
     b.count = 0;
 }
 
-/// Appends the touching contact of particle i with `wall` (entry e of the wall's candidate list).
+/// Appends the touching contact of particle i with `wall` (entry e of the wall's candidate list,
+/// spring `spring`) to the block.
 template <bool Friction>
 [[gnu::always_inline]] inline void appendWallContact(WallContactBlock& b, const ParticleHandler& particles,
                                                      const SpeciesHandler& species, const InfiniteWall& wall,
@@ -199,17 +236,18 @@ template <bool Friction>
     const std::size_t k = b.count++;
     b.particle[k] = i;
     b.entry[k] = e;
+    b.overlap[k] = overlap;
     const Vec3& x = particles.position[i];
     b.positionX[k] = x.x();
     b.positionY[k] = x.y();
     b.positionZ[k] = x.z();
-    b.overlap[k] = overlap;
     b.radius[k] = particles.radius[i];
     b.mass[k] = particles.mass[i];
     const Vec3& v = particles.velocity[i];
-    b.velocityDifferenceX[k] = v.x() - wall.velocity().x();
-    b.velocityDifferenceY[k] = v.y() - wall.velocity().y();
-    b.velocityDifferenceZ[k] = v.z() - wall.velocity().z();
+    const Vec3& wallVelocity = wall.velocity();
+    b.velocityDifferenceX[k] = v.x() - wallVelocity.x();
+    b.velocityDifferenceY[k] = v.y() - wallVelocity.y();
+    b.velocityDifferenceZ[k] = v.z() - wallVelocity.z();
     if constexpr (Friction) {
         const Vec3& w = particles.angularVelocity[i];
         b.angularVelocityX[k] = w.x();
@@ -219,7 +257,7 @@ template <bool Friction>
         b.springY[k] = spring.y();
         b.springZ[k] = spring.z();
     }
-    b.law.set(k, species.pairLaw(particles.species[i], wall.species()));
+    b.law.laws[k] = &species.pairLaw(particles.species[i], wall.species());
 }
 
 /// Adds an evaluated wall block to its particles in block order, subtracts its forces and torques

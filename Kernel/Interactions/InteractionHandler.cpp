@@ -38,6 +38,27 @@ private:
     std::size_t next_ = 0;
 };
 
+/// Evaluates and adds a block of touching pairs (ContactBlocks.h), then empties it.
+template <bool Friction>
+void evaluatePairs(PairContactBlock& block, ParticleHandler& particles, double timeStep, Vec3* springs) {
+    if (block.count == 0) {
+        return;
+    }
+    evaluatePairBlock(block, Friction, timeStep);
+    addPairBlock<Friction>(block, particles, springs);
+}
+
+/// The same for a block of wall contacts, adding to the wall's running totals.
+template <bool Friction>
+void evaluateWallContacts(WallContactBlock& block, ParticleHandler& particles, const InfiniteWall& wall,
+                          Vec3* springs, Vec3& wallForce, Vec3& wallTorque, double timeStep) {
+    if (block.count == 0) {
+        return;
+    }
+    evaluateWallBlock(block, wall, Friction, timeStep);
+    addWallBlock<Friction>(block, particles, springs, wallForce, wallTorque);
+}
+
 } // namespace
 
 void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
@@ -228,22 +249,18 @@ void InteractionHandler::computePairForces(ParticleHandler& particles, const Spe
             const double radiusSum = ri + particles.radius[j];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
-                    pairs_.spring[e].setZero();
+                    pairs_.spring[e].setZero(); // an open contact forgets
                 }
                 continue;
             }
             appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared, radiusSum,
                                  pairs_.spring[e]);
             if (block.full()) {
-                evaluatePairBlock(block, Friction, timeStep);
-                addPairBlock<Friction>(block, particles, pairs_.spring.data());
+                evaluatePairs<Friction>(block, particles, timeStep, pairs_.spring.data());
             }
         }
     }
-    if (block.count > 0) {
-        evaluatePairBlock(block, Friction, timeStep);
-        addPairBlock<Friction>(block, particles, pairs_.spring.data());
-    }
+    evaluatePairs<Friction>(block, particles, timeStep, pairs_.spring.data());
 }
 
 template <bool Friction>
@@ -268,14 +285,12 @@ void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandl
             appendWallContact<Friction>(block, particles, species, wall, i, static_cast<std::uint32_t>(k),
                                         overlap, list.spring[k]);
             if (block.full()) {
-                evaluateWallBlock(block, wall, Friction, timeStep);
-                addWallBlock<Friction>(block, particles, list.spring.data(), wallForce, wallTorque);
+                evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallForce,
+                                               wallTorque, timeStep);
             }
         }
-        if (block.count > 0) {
-            evaluateWallBlock(block, wall, Friction, timeStep);
-            addWallBlock<Friction>(block, particles, list.spring.data(), wallForce, wallTorque);
-        }
+        evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallForce, wallTorque,
+                                       timeStep);
         wall.addForce(wallForce, wallTorque);
     }
 }

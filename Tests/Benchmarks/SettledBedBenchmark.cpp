@@ -451,10 +451,11 @@ int main(int argc, char** argv) {
         const auto [lowest, highest] = std::minmax_element(run.rates.begin(), run.rates.end());
         const auto runStats = run.bed->contactStatistics();
         std::printf("%s: median %.4g (%.3f of %s), spread %.4g-%.4g, %zu outputs, %zu list rebuilds in %zu "
-                    "steps, contacts %zu + %zu wall\n",
+                    "steps, contacts %zu + %zu wall (neighbour-list pairs %zu)\n",
                     run.variant.name.c_str(), median(run.rates), median(run.rates) / reference,
                     runs.front().variant.name.c_str(), *lowest, *highest, run.outputs, run.rebuilds,
-                    settings.repeats * settings.steps, runStats.particleContacts, runStats.wallContacts);
+                    settings.repeats * settings.steps, runStats.particleContacts, runStats.wallContacts,
+                    run.bed->interactions().pairList().size());
     }
     if (checksum == 12345.0) {
         std::printf("(checksum)\n");

@@ -42,7 +42,9 @@ SpeciesHandler makeSpecies(double grainFriction, double wallFriction, bool const
 
 /// Random particles in overlapping pairs (2k, 2k+1), with random velocities, spins and springs of
 /// up to a few overlaps (some zero, some far out of the tangent plane, so some contacts slide).
-ParticleHandler makePairs(std::mt19937_64& random, std::size_t pairs, std::vector<Vec3>& springs) {
+/// With mixedSpecies, every third partner is of the second species, so blocks hold two laws.
+ParticleHandler makePairs(std::mt19937_64& random, std::size_t pairs, bool mixedSpecies,
+                          std::vector<Vec3>& springs) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     auto vec = [&](double scale) -> Vec3 { return Vec3(unit(random), unit(random), unit(random)) * scale; };
     ParticleHandler particles;
@@ -53,7 +55,8 @@ ParticleHandler makePairs(std::mt19937_64& random, std::size_t pairs, std::vecto
         const double overlap = 1e-5 * (1.0 + unit(random));
         const Vec3 xi = vec(0.01);
         particles.add(xi, ri, 0, 2500.0, vec(0.1), vec(50.0));
-        particles.add(xi - (ri + rj - overlap) * direction, rj, 0, 2500.0, vec(0.1), vec(50.0));
+        const SpeciesIndex partner = mixedSpecies && k % 3 == 0 ? 1 : 0; // a block of mixed laws
+        particles.add(xi - (ri + rj - overlap) * direction, rj, partner, 2500.0, vec(0.1), vec(50.0));
         const int kind = static_cast<int>(k % 4);
         const Vec3 spring = vec(kind == 3 ? 1e-4 : 1e-6);
         springs.push_back(kind == 0 ? Vec3::Zero() : spring);
@@ -64,67 +67,76 @@ ParticleHandler makePairs(std::mt19937_64& random, std::size_t pairs, std::vecto
 } // namespace
 
 TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
-    for (const bool constantStiffness : {false, true}) {
-        for (const bool friction : {true, false}) {
-            std::mt19937_64 random(constantStiffness ? 7 : 5);
-            const SpeciesHandler species =
-                makeSpecies(friction ? 0.5 : 0.0, friction ? 0.3 : 0.0, constantStiffness);
-            std::vector<Vec3> springs;
-            const std::size_t pairs = 150; // more than two blocks, the last one partly filled
-            ParticleHandler particles = makePairs(random, pairs, springs);
-            const double dt = 2e-6;
-            std::vector<Vec3> blockSprings = springs;
-            std::vector<PairContactBlock> blocks(1);
-            PairContactBlock& block = blocks.front();
-            std::size_t sliding = 0;
-            for (std::size_t start = 0; start < pairs; start += PairContactBlock::capacity) {
-                block.count = 0;
-                for (std::size_t k = start; k < pairs && !block.full(); ++k) {
-                    const auto i = static_cast<std::uint32_t>(2 * k);
-                    const Vec3 separation = particles.position[i] - particles.position[i + 1];
-                    const double radiusSum = particles.radius[i] + particles.radius[i + 1];
-                    if (friction) {
-                        appendPair<true>(block, particles, species, i, i + 1, static_cast<std::uint32_t>(k),
-                                         separation, separation.squaredNorm(), radiusSum, blockSprings[k]);
-                    } else {
-                        appendPair<false>(block, particles, species, i, i + 1, static_cast<std::uint32_t>(k),
-                                          separation, separation.squaredNorm(), radiusSum, blockSprings[k]);
+    for (const bool mixedSpecies : {false, true}) {
+        for (const bool constantStiffness : {false, true}) {
+            for (const bool friction : {true, false}) {
+                std::mt19937_64 random(constantStiffness ? 7 : 5);
+                const SpeciesHandler species =
+                    makeSpecies(friction ? 0.5 : 0.0, friction ? 0.3 : 0.0, constantStiffness);
+                std::vector<Vec3> springs;
+                const std::size_t pairs = 150; // more than two blocks, the last one partly filled
+                ParticleHandler particles = makePairs(random, pairs, mixedSpecies, springs);
+                const double dt = 2e-6;
+                std::vector<Vec3> blockSprings = springs;
+                std::vector<PairContactBlock> blocks(1);
+                PairContactBlock& block = blocks.front();
+                std::size_t sliding = 0;
+                for (std::size_t start = 0; start < pairs; start += PairContactBlock::capacity) {
+                    block.count = 0;
+                    for (std::size_t k = start; k < pairs && !block.full(); ++k) {
+                        const auto i = static_cast<std::uint32_t>(2 * k);
+                        const Vec3 separation = particles.position[i] - particles.position[i + 1];
+                        const double radiusSum = particles.radius[i] + particles.radius[i + 1];
+                        const auto e = static_cast<std::uint32_t>(k);
+                        const double distanceSquared = separation.squaredNorm();
+                        if (friction) {
+                            appendPair<true>(block, particles, species, i, i + 1, e, separation,
+                                             distanceSquared, radiusSum, blockSprings[k]);
+                        } else {
+                            appendPair<false>(block, particles, species, i, i + 1, e, separation,
+                                              distanceSquared, radiusSum, blockSprings[k]);
+                        }
+                    }
+                    evaluatePairBlock(block, friction, dt);
+                    for (std::size_t slot = 0; slot < block.count; ++slot) {
+                        const std::size_t k = block.entry[slot];
+                        const auto i = static_cast<std::uint32_t>(2 * k);
+                        Vec3 spring = springs[k];
+                        const ContactForce expected =
+                            friction ? pairContactForce<true>(particles, i, i + 1, spring, species, dt)
+                                     : pairContactForce<false>(particles, i, i + 1, spring, species, dt);
+                        ASSERT_TRUE(expected.touching);
+                        const Vec3 force(block.forceX[slot], block.forceY[slot], block.forceZ[slot]);
+                        EXPECT_TRUE(sameBits(force, expected.force))
+                            << "pair " << k << ": " << force.transpose() << " vs "
+                            << expected.force.transpose();
+                        if (friction) {
+                            const Vec3 torqueI(block.torqueIX[slot], block.torqueIY[slot],
+                                               block.torqueIZ[slot]);
+                            const Vec3 torqueJ(block.torqueJX[slot], block.torqueJY[slot],
+                                               block.torqueJZ[slot]);
+                            const Vec3 advanced(block.springX[slot], block.springY[slot],
+                                                block.springZ[slot]);
+                            EXPECT_TRUE(sameBits(torqueI, expected.torqueOnFirst)) << "pair " << k;
+                            EXPECT_TRUE(sameBits(torqueJ, expected.torqueOnSecond)) << "pair " << k;
+                            EXPECT_TRUE(sameBits(advanced, spring)) << "pair " << k;
+                            const double normalForce = expected.force.dot(expected.normal);
+                            const Vec3 tangential = expected.force - normalForce * expected.normal;
+                            sliding += tangential.norm() >= 0.5 * std::abs(normalForce) * (1 - 1e-12) ? 1 : 0;
+                        }
                     }
                 }
-                evaluatePairBlock(block, friction, dt);
-                for (std::size_t slot = 0; slot < block.count; ++slot) {
-                    const std::size_t k = block.entry[slot];
-                    const auto i = static_cast<std::uint32_t>(2 * k);
-                    Vec3 spring = springs[k];
-                    const ContactForce expected =
-                        friction ? pairContactForce<true>(particles, i, i + 1, spring, species, dt)
-                                 : pairContactForce<false>(particles, i, i + 1, spring, species, dt);
-                    ASSERT_TRUE(expected.touching);
-                    const Vec3 force(block.forceX[slot], block.forceY[slot], block.forceZ[slot]);
-                    EXPECT_TRUE(sameBits(force, expected.force))
-                        << "pair " << k << ": " << force.transpose() << " vs " << expected.force.transpose();
-                    if (friction) {
-                        const Vec3 torqueI(block.torqueIX[slot], block.torqueIY[slot], block.torqueIZ[slot]);
-                        const Vec3 torqueJ(block.torqueJX[slot], block.torqueJY[slot], block.torqueJZ[slot]);
-                        const Vec3 advanced(block.springX[slot], block.springY[slot], block.springZ[slot]);
-                        EXPECT_TRUE(sameBits(torqueI, expected.torqueOnFirst)) << "pair " << k;
-                        EXPECT_TRUE(sameBits(torqueJ, expected.torqueOnSecond)) << "pair " << k;
-                        EXPECT_TRUE(sameBits(advanced, spring)) << "pair " << k;
-                        const double normalForce = expected.force.dot(expected.normal);
-                        const Vec3 tangential = expected.force - normalForce * expected.normal;
-                        sliding += tangential.norm() >= 0.5 * std::abs(normalForce) * (1 - 1e-12) ? 1 : 0;
-                    }
+                if (friction) {
+                    // Both branches of the Coulomb limit must have been taken.
+                    EXPECT_GT(sliding, 10u);
+                    EXPECT_LT(sliding, pairs - 10);
                 }
-            }
-            if (friction) {
-                // Both branches of the Coulomb limit must have been taken.
-                EXPECT_GT(sliding, 10u);
-                EXPECT_LT(sliding, pairs - 10);
             }
         }
     }
 }
 
+// With friction, every fourth particle is of the second species, so the blocks hold two laws.
 TEST(ContactBlocks, WallBlockMatchesTheScalarKernelBitForBit) {
     for (const bool friction : {true, false}) {
         std::mt19937_64 random(11);
@@ -141,7 +153,8 @@ TEST(ContactBlocks, WallBlockMatchesTheScalarKernelBitForBit) {
             const Vec3 inPlane = 0.01 * (along - along.dot(wall.normal()) * wall.normal());
             const double overlap = 1e-5 * (1.0 + unit(random));
             const Vec3 x = wall.origin() + inPlane - (r - overlap) * wall.normal();
-            particles.add(x, r, 0, 2500.0, 0.1 * Vec3(unit(random), unit(random), unit(random)),
+            particles.add(x, r, friction && k % 4 == 0 ? 1 : 0, 2500.0,
+                          0.1 * Vec3(unit(random), unit(random), unit(random)),
                           50.0 * Vec3(unit(random), unit(random), unit(random)));
             const Vec3 spring = Vec3(unit(random), unit(random), unit(random)) * (k % 3 == 2 ? 1e-4 : 1e-6);
             springs.push_back(k % 3 == 0 ? Vec3::Zero() : spring);
