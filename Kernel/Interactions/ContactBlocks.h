@@ -207,20 +207,30 @@ template <bool Friction>
 /// Adds an evaluated block to the particles in block order (+force and torque to i, -force and
 /// torque to j), stores the springs back into `springs` (the list's, by entry), and empties it.
 template <bool Friction>
-[[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, ParticleHandler& particles,
-                                                Vec3* springs) {
+[[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, ParticleHandler& particles, Vec3* springs) {
     Vec3* force = particles.force.data();
     Vec3* torque = particles.torque.data();
-    for (std::size_t k = 0; k < b.count; ++k) {
+    // Consecutive contacts mostly share i (a row of the list): its sums stay in registers while
+    // they do, and are added in the same order as one at a time (no j of the row equals i).
+    std::size_t k = 0;
+    while (k < b.count) {
         const std::uint32_t i = b.first[k];
-        const std::uint32_t j = b.second[k];
-        const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
-        force[i] += f;
-        force[j] -= f;
+        Vec3 forceOnI = force[i];
+        Vec3 torqueOnI = torque[i];
+        for (; k < b.count && b.first[k] == i; ++k) {
+            const std::uint32_t j = b.second[k];
+            const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
+            forceOnI += f;
+            force[j] -= f;
+            if constexpr (Friction) {
+                torqueOnI += Vec3(b.torqueIX[k], b.torqueIY[k], b.torqueIZ[k]);
+                torque[j] += Vec3(b.torqueJX[k], b.torqueJY[k], b.torqueJZ[k]);
+                springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
+            }
+        }
+        force[i] = forceOnI;
         if constexpr (Friction) {
-            torque[i] += Vec3(b.torqueIX[k], b.torqueIY[k], b.torqueIZ[k]);
-            torque[j] += Vec3(b.torqueJX[k], b.torqueJY[k], b.torqueJZ[k]);
-            springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
+            torque[i] = torqueOnI;
         }
     }
     b.count = 0;
