@@ -6,23 +6,30 @@ namespace janssen {
 
 void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotation, unsigned threads) {
     const auto n = static_cast<std::int64_t>(particles.size());
+    // Restrict-qualified local pointers: the arrays never overlap, and saying so lets the compiler
+    // keep them in registers and vectorise.
+    Vec3* __restrict const velocity = particles.velocity.data();
+    Vec3* __restrict const angularVelocity = particles.angularVelocity.data();
+    const Vec3* __restrict const force = particles.force.data();
+    const Vec3* __restrict const torque = particles.torque.data();
+    const double* __restrict const inverseMass = particles.inverseMass.data();
+    const double* __restrict const inverseInertia = particles.inverseInertia.data();
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-    for (std::int64_t k = 0; k < n; ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        particles.velocity[i] += (halfTimeStep * particles.inverseMass[i]) * particles.force[i];
+    for (std::int64_t i = 0; i < n; ++i) {
+        velocity[i] += (halfTimeStep * inverseMass[i]) * force[i];
         if (rotation) {
-            particles.angularVelocity[i] +=
-                (halfTimeStep * particles.inverseInertia[i]) * particles.torque[i];
+            angularVelocity[i] += (halfTimeStep * inverseInertia[i]) * torque[i];
         }
     }
 }
 
 void driftParticles(ParticleHandler& particles, double timeStep, unsigned threads) {
     const auto n = static_cast<std::int64_t>(particles.size());
+    Vec3* __restrict const position = particles.position.data();
+    const Vec3* __restrict const velocity = particles.velocity.data();
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-    for (std::int64_t k = 0; k < n; ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        particles.position[i] += timeStep * particles.velocity[i];
+    for (std::int64_t i = 0; i < n; ++i) {
+        position[i] += timeStep * velocity[i];
     }
 }
 

@@ -239,28 +239,34 @@ void InteractionHandler::computePairForces(ParticleHandler& particles, const Spe
     PairContactBlock& block = pairBlock_.front();
     block.count = 0;
     const std::size_t n = particles.size();
+    // Local pointers: the block's stores cannot then make the compiler reload them every pair.
+    const Vec3* const position = particles.position.data();
+    const double* const radius = particles.radius.data();
+    const std::uint32_t* const rowStart = pairs_.rowStart.data();
+    const std::uint32_t* const partner = pairs_.partner.data();
+    Vec3* const spring = pairs_.spring.data();
     for (std::uint32_t i = 0; i < n; ++i) {
-        const Vec3 xi = particles.position[i];
-        const double ri = particles.radius[i];
-        for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
-            const std::uint32_t j = pairs_.partner[e];
-            const Vec3 separation = xi - particles.position[j];
+        const Vec3 xi = position[i];
+        const double ri = radius[i];
+        for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
+            const std::uint32_t j = partner[e];
+            const Vec3 separation = xi - position[j];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = ri + particles.radius[j];
+            const double radiusSum = ri + radius[j];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
-                    pairs_.spring[e].setZero(); // an open contact forgets
+                    spring[e].setZero(); // an open contact forgets
                 }
                 continue;
             }
             appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared, radiusSum,
-                                 pairs_.spring[e]);
+                                 spring[e]);
             if (block.full()) {
-                evaluatePairs<Friction>(block, particles, timeStep, pairs_.spring.data());
+                evaluatePairs<Friction>(block, particles, timeStep, spring);
             }
         }
     }
-    evaluatePairs<Friction>(block, particles, timeStep, pairs_.spring.data());
+    evaluatePairs<Friction>(block, particles, timeStep, spring);
 }
 
 template <bool Friction>
