@@ -69,7 +69,9 @@ struct PairContactBlock {
     std::size_t count = 0;                                             ///< contacts in the block now
     std::uint32_t first[capacity];                                     ///< particle i
     std::uint32_t second[capacity];                                    ///< particle j
-    std::uint32_t entry[capacity];                ///< the pair's index in the neighbour list (its spring)
+    std::uint32_t entry[capacity]; ///< the pair's index in the neighbour list (its spring)
+    /// 0 if j belongs to another thread's range and gets its share elsewhere (parallel loops only).
+    std::uint8_t updatesPartner[capacity];
     alignas(64) double distanceSquared[capacity]; ///< |x_i - x_j|^2
     alignas(64) double radiusSum[capacity];       ///< r_i + r_j
 
@@ -206,8 +208,10 @@ template <bool Friction>
 
 /// Adds an evaluated block to the particles in block order (+force and torque to i, -force and
 /// torque to j), stores the springs back into `springs` (the list's, by entry), and empties it.
-template <bool Friction>
-[[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, ParticleHandler& particles, Vec3* springs) {
+/// With SomePartnersElsewhere, slots whose updatesPartner is 0 add nothing to j.
+template <bool Friction, bool SomePartnersElsewhere = false>
+[[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, ParticleHandler& particles,
+                                                Vec3* springs) {
     Vec3* force = particles.force.data();
     Vec3* torque = particles.torque.data();
     // Consecutive contacts mostly share i (a row of the list): its sums stay in registers while
@@ -221,11 +225,15 @@ template <bool Friction>
             const std::uint32_t j = b.second[k];
             const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
             forceOnI += f;
-            force[j] -= f;
             if constexpr (Friction) {
                 torqueOnI += Vec3(b.torqueIX[k], b.torqueIY[k], b.torqueIZ[k]);
-                torque[j] += Vec3(b.torqueJX[k], b.torqueJY[k], b.torqueJZ[k]);
                 springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
+            }
+            if (!SomePartnersElsewhere || b.updatesPartner[k] != 0) {
+                force[j] -= f;
+                if constexpr (Friction) {
+                    torque[j] += Vec3(b.torqueJX[k], b.torqueJY[k], b.torqueJZ[k]);
+                }
             }
         }
         force[i] = forceOnI;

@@ -93,14 +93,26 @@ bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const
         !valid_ || positionAtBuild_.size() != particles.size() || wallOffsetAtBuild_.size() != walls.size();
     double maxDisplacementSquared = 0.0;
     if (!stale) {
-        for (std::size_t i = 0; i < particles.size(); ++i) {
-            const double displacementSquared = (particles.position[i] - positionAtBuild_[i]).squaredNorm();
+        // On as many threads as the kicks and drifts, with the same static split, so that each
+        // thread reads the positions it has just written (a serial loop here would pull half of
+        // them from the other core's cache every step).
+        const Vec3* const position = particles.position.data();
+        const Vec3* const positionAtBuild = positionAtBuild_.data();
+        const auto n = static_cast<std::int64_t>(particles.size());
+        bool nonFinite = false;
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)                            \
+    reduction(max                                                                                            \
+              : maxDisplacementSquared) reduction(||                                                         \
+                                                  : nonFinite)
+        for (std::int64_t i = 0; i < n; ++i) {
+            const double displacementSquared = (position[i] - positionAtBuild[i]).squaredNorm();
             // NaN fails every comparison, so test for "not below" rather than "above", and test each
-            // value: std::max(a, NaN) returns a, so the maximum would drop a NaN.
-            if (!(displacementSquared < 1e300)) {
-                throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
-            }
+            // value: a maximum would drop a NaN.
+            nonFinite = nonFinite || !(displacementSquared < 1e300);
             maxDisplacementSquared = std::max(maxDisplacementSquared, displacementSquared);
+        }
+        if (nonFinite) {
+            throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
         }
         const double halfSkin = 0.5 * skin_;
         stale = maxDisplacementSquared > halfSkin * halfSkin;
@@ -236,7 +248,7 @@ void InteractionHandler::computePairForces(ParticleHandler& particles, const Spe
                                            double timeStep) {
     // Touching pairs are collected into blocks, evaluated by the vector kernel and added in list
     // order (ContactBlocks.h); the others only have their springs cleared.
-    PairContactBlock& block = pairBlock_.front();
+    PairContactBlock& block = scratch_.front().pairs;
     block.count = 0;
     const std::size_t n = particles.size();
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
@@ -272,7 +284,7 @@ void InteractionHandler::computePairForces(ParticleHandler& particles, const Spe
 template <bool Friction>
 void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandler& walls,
                                            const SpeciesHandler& species, double timeStep) {
-    WallContactBlock& block = wallBlock_.front();
+    WallContactBlock& block = scratch_.front().walls;
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
         InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];

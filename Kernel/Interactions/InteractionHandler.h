@@ -115,6 +115,9 @@ private:
     template <bool Friction>
     void computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep);
+    template <bool Friction>
+    void computeForcesOfRange(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
+                              const Vec3& gravity, double timeStep, unsigned team);
     void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     void rebuildWalls(const ParticleHandler& particles, const WallHandler& walls,
@@ -132,24 +135,29 @@ private:
     std::vector<std::uint32_t> incomingPair_;
     std::vector<std::uint32_t> incomingRow_; ///< the row i of each incoming pair
     std::vector<std::int64_t> rangeStart_;   ///< first particle of each thread's range
+    // Each wall candidate's share of the wall's total, for the sum in candidate order.
     struct WallContactBuffer {
         std::vector<std::uint8_t> touching;
-        std::vector<Vec3> force;
-        std::vector<Vec3> torqueOnParticle;
-        std::vector<Vec3> torqueOnWall;
+        std::vector<Vec3> force;        // on the particle (the wall feels minus it)
+        std::vector<Vec3> torqueOnWall; // (contact point - wall origin) x force
         void resize(std::size_t n) {
             touching.resize(n);
             force.resize(n);
-            torqueOnParticle.resize(n);
             torqueOnWall.resize(n);
         }
     };
     std::vector<WallContactBuffer> wallBuffers_;
 
-    // Scratch blocks of the serial force loops (ContactBlocks.h); held in a vector so that they live
-    // on the heap (about 20 KiB each) and the handler stays copyable.
-    std::vector<PairContactBlock> pairBlock_ = std::vector<PairContactBlock>(1);
-    std::vector<WallContactBlock> wallBlock_ = std::vector<WallContactBlock>(1);
+    // Each thread's scratch blocks of the force loops (ContactBlocks.h), on the heap (about 40 KiB),
+    // so that the handler stays copyable. The padding keeps one thread's blocks off the cache lines
+    // of the next one's, including the lines the hardware prefetches in pairs: without it the
+    // thread whose block came second ran its pairs 1.5 times slower (measured, Performance.md).
+    struct ForceScratch {
+        PairContactBlock pairs;
+        WallContactBlock walls;
+        alignas(64) unsigned char padding[256];
+    };
+    std::vector<ForceScratch> scratch_ = std::vector<ForceScratch>(1);
 
     double requestedSkin_ = 0.0;
     double skin_ = 0.0;

@@ -2,11 +2,22 @@
 //
 // In the serial loops a particle's force is m g, then its contacts as the partner j of
 // lower-numbered particles (in increasing order of those), then its own row (increasing j), then
-// its walls (in wall order). Here every pair's force is first computed into a buffer (pairs write
-// only their own entry and spring, so rows can be split among threads), then each particle sums
-// its buffers in exactly that order. Floating-point addition is not associative, so the order is
-// what makes the result independent of the thread count.
+// its walls (in wall order); each wall's total is summed over its candidate list in order.
+// Floating-point addition is not associative, so keeping exactly these orders is what makes the
+// result independent of the thread count.
+//
+// Thread t owns the particles [first[t], first[t+1]) and is the only one to write their forces,
+// torques and springs:
+//  1. it evaluates the pairs of its rows whose partner j lies in a later range ("crossing") into
+//     per-pair buffers;
+//  2. (after a barrier) it sums each of its particles in the serial order: m g, the buffered
+//     crossing contributions of lower ranges (their rows precede the whole range), then its rows,
+//     whose crossing pairs come from the buffers and whose other pairs are evaluated here, in
+//     blocks (ContactBlocks.h), then its particles' wall contacts, wall by wall;
+//  3. (after a barrier) each wall's total is summed from the wall contacts' buffers in candidate
+//     order, the walls shared among the threads.
 
+#include "Interactions/ContactBlocks.h"
 #include "Interactions/ContactKernels.h"
 #include "Interactions/InteractionHandler.h"
 #include "Math/FloatingPoint.h"
@@ -53,13 +64,11 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
         pairTorqueOnSecond_.resize(pairs_.size());
     }
     wallBuffers_.resize(walls.size());
-
-    // Thread t owns the particles [first[t], first[t+1]). A pair whose partner j lies beyond the
-    // owner's range ("crossing") is computed first, into a buffer; then every thread sums its own
-    // particles in the serial order: crossing contributions from lower ranges (their rows i precede
-    // the whole range), then its rows one by one, computing the pairs inside its range directly and
-    // taking the crossing ones from the buffer.
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        wallBuffers_[w].resize(wallLists_[w].particle.size());
+    }
     const unsigned teams = threads_;
+    scratch_.resize(teams);
     std::vector<std::int64_t>& first = rangeStart_;
     first.resize(teams + 1);
     for (unsigned t = 0; t <= teams; ++t) {
@@ -73,108 +82,250 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 #else
         const unsigned team = 0;
 #endif
-        const std::int64_t begin = first[team];
-        const std::int64_t end = first[team + 1];
-        // 1. The crossing pairs of this range's rows.
+        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team);
+    }
+}
+
+// The work of one thread, in its own function so that the compiler sees the arrays through local
+// pointers rather than through the shared variables of the parallel region (which it would reload
+// after every store). The barriers and the loop over walls bind to the caller's parallel region.
+template <bool Friction>
+void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHandler& walls,
+                                              const SpeciesHandler& species, const Vec3& gravity,
+                                              double timeStep, unsigned team) {
+    const Vec3* const position = particles.position.data();
+    const double* const radius = particles.radius.data();
+    const std::uint32_t* const rowStart = pairs_.rowStart.data();
+    const std::uint32_t* const partner = pairs_.partner.data();
+    Vec3* const spring = pairs_.spring.data();
+    Vec3* const pairForce = pairForce_.data();
+    Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
+    Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
+    std::uint8_t* const pairTouching = pairTouching_.data();
+    const std::uint32_t* const incomingStart = incomingStart_.data();
+    const std::uint32_t* const incomingPair = incomingPair_.data();
+    const std::uint32_t* const incomingRow = incomingRow_.data();
+    Vec3* const force = particles.force.data();
+    Vec3* const torque = particles.torque.data();
+    {
+        const std::int64_t begin = rangeStart_[team];
+        const std::int64_t end = rangeStart_[team + 1];
+        PairContactBlock& block = scratch_[team].pairs;
+
+        // 1. The crossing pairs of this range's rows, into the per-pair buffers.
+        auto storeCrossing = [&]() {
+            if (block.count == 0) {
+                return;
+            }
+            evaluatePairBlock(block, Friction, timeStep);
+            for (std::size_t k = 0; k < block.count; ++k) {
+                const std::uint32_t e = block.entry[k];
+                pairForce[e] = Vec3(block.forceX[k], block.forceY[k], block.forceZ[k]);
+                if constexpr (Friction) {
+                    pairTorqueOnFirst[e] = Vec3(block.torqueIX[k], block.torqueIY[k], block.torqueIZ[k]);
+                    pairTorqueOnSecond[e] = Vec3(block.torqueJX[k], block.torqueJY[k], block.torqueJZ[k]);
+                    spring[e] = Vec3(block.springX[k], block.springY[k], block.springZ[k]);
+                }
+            }
+            block.count = 0;
+        };
+        block.count = 0;
         for (std::int64_t row = begin; row < end; ++row) {
             const auto i = static_cast<std::uint32_t>(row);
-            for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
-                if (pairs_.partner[e] < end) {
+            const Vec3 xi = position[i];
+            for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
+                const std::uint32_t j = partner[e];
+                if (j < end) {
                     continue;
                 }
-                const ContactForce contact = pairContactForce<Friction>(particles, i, pairs_.partner[e],
-                                                                        pairs_.spring[e], species, timeStep);
-                pairTouching_[e] = contact.touching;
-                pairForce_[e] = contact.force;
-                if constexpr (Friction) {
-                    pairTorqueOnFirst_[e] = contact.torqueOnFirst;
-                    pairTorqueOnSecond_[e] = contact.torqueOnSecond;
+                const Vec3 separation = xi - position[j];
+                const double distanceSquared = separation.squaredNorm();
+                const double radiusSum = radius[i] + radius[j];
+                const bool touching = distanceSquared < radiusSum * radiusSum;
+                pairTouching[e] = touching ? 1 : 0;
+                if (!touching) {
+                    if constexpr (Friction) {
+                        spring[e].setZero();
+                    }
+                    continue;
+                }
+                appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared,
+                                     radiusSum, spring[e]);
+                if (block.full()) {
+                    storeCrossing();
                 }
             }
         }
+        storeCrossing();
 #pragma omp barrier
-        // 2. Gravity, the crossing contributions from lower ranges, then the rows in order.
+
+        // 2a. Gravity and the crossing contributions from lower ranges.
         for (std::int64_t row = begin; row < end; ++row) {
             const auto p = static_cast<std::uint32_t>(row);
-            Vec3 force = particles.mass[p] * gravity;
-            Vec3 torque = Vec3::Zero();
-            for (std::uint32_t k = incomingStart_[p]; k < incomingStart_[p + 1] && incomingRow_[k] < begin;
+            Vec3 sum = particles.mass[p] * gravity;
+            Vec3 torqueSum = Vec3::Zero();
+            for (std::uint32_t k = incomingStart[p]; k < incomingStart[p + 1] && incomingRow[k] < begin;
                  ++k) {
-                const std::uint32_t e = incomingPair_[k];
-                if (pairTouching_[e]) {
-                    force -= pairForce_[e];
+                const std::uint32_t e = incomingPair[k];
+                if (pairTouching[e]) {
+                    sum -= pairForce[e];
                     if constexpr (Friction) {
-                        torque += pairTorqueOnSecond_[e];
+                        torqueSum += pairTorqueOnSecond[e];
                     }
                 }
             }
-            particles.force[p] = force;
-            particles.torque[p] = torque;
+            force[p] = sum;
+            torque[p] = torqueSum;
         }
-        Vec3* f = particles.force.data();
-        Vec3* t = particles.torque.data();
+
+        // 2b. The rows in order. A buffered crossing pair takes a slot too, so that the block adds
+        // everything to i in row order; its results are copied in after the block is evaluated.
+        std::size_t bufferedSlots[PairContactBlock::capacity];
+        std::size_t bufferedCount = 0;
+        auto addBlock = [&]() {
+            if (block.count == 0) {
+                return;
+            }
+            evaluatePairBlock(block, Friction, timeStep);
+            for (std::size_t b = 0; b < bufferedCount; ++b) {
+                const std::size_t k = bufferedSlots[b];
+                const std::uint32_t e = block.entry[k];
+                block.forceX[k] = pairForce[e].x();
+                block.forceY[k] = pairForce[e].y();
+                block.forceZ[k] = pairForce[e].z();
+                if constexpr (Friction) {
+                    block.torqueIX[k] = pairTorqueOnFirst[e].x();
+                    block.torqueIY[k] = pairTorqueOnFirst[e].y();
+                    block.torqueIZ[k] = pairTorqueOnFirst[e].z();
+                    block.springX[k] = spring[e].x(); // already advanced in phase 1
+                    block.springY[k] = spring[e].y();
+                    block.springZ[k] = spring[e].z();
+                }
+            }
+            bufferedCount = 0;
+            addPairBlock<Friction, true>(block, particles, spring);
+        };
+        block.count = 0;
         for (std::int64_t row = begin; row < end; ++row) {
             const auto i = static_cast<std::uint32_t>(row);
-            for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
-                const std::uint32_t j = pairs_.partner[e];
+            const Vec3 xi = position[i];
+            for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
+                const std::uint32_t j = partner[e];
                 if (j >= end) {
-                    if (pairTouching_[e]) {
-                        f[i] += pairForce_[e];
-                        if constexpr (Friction) {
-                            t[i] += pairTorqueOnFirst_[e];
+                    if (pairTouching[e]) {
+                        // Any inputs will do for this slot's lanes: its results are replaced.
+                        stagePair(block, i, j, e, Vec3(1, 0, 0), 1.0, 2.0);
+                        block.law.laws[block.count] =
+                            &species.pairLaw(particles.species[i], particles.species[j]);
+                        block.updatesPartner[block.count] = 0;
+                        bufferedSlots[bufferedCount++] = block.count++;
+                        if (block.full()) {
+                            addBlock();
                         }
                     }
                     continue;
                 }
-                addPairContact<Friction>(particles, i, j, pairs_.spring[e], species, timeStep);
-            }
-        }
-        // 3. Walls: each wall's contacts into its own buffers, a wall per thread at a time.
-#pragma omp for schedule(dynamic)
-        for (std::int64_t wall = 0; wall < static_cast<std::int64_t>(walls.size()); ++wall) {
-            const auto wi = static_cast<std::size_t>(wall);
-            WallCandidateList& list = wallLists_[wi];
-            WallContactBuffer& buffer = wallBuffers_[wi];
-            buffer.resize(list.particle.size());
-            for (std::size_t k = 0; k < list.particle.size(); ++k) {
-                const std::uint32_t i = list.particle[k];
-                const ContactForce contact =
-                    wallContactForce<Friction>(particles, i, walls[wi], list.spring[k], species, timeStep);
-                buffer.touching[k] = contact.touching;
-                if (contact.touching) {
-                    buffer.force[k] = contact.force;
-                    buffer.torqueOnParticle[k] = contact.torqueOnFirst;
-                    buffer.torqueOnWall[k] =
-                        (particles.position[i] - contact.armOfFirst * contact.normal - walls[wi].origin())
-                            .cross(contact.force);
+                const Vec3 separation = xi - position[j];
+                const double distanceSquared = separation.squaredNorm();
+                const double radiusSum = radius[i] + radius[j];
+                if (distanceSquared >= radiusSum * radiusSum) {
+                    if constexpr (Friction) {
+                        spring[e].setZero();
+                    }
+                    continue;
+                }
+                block.updatesPartner[block.count] = 1;
+                appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared,
+                                     radiusSum, spring[e]);
+                if (block.full()) {
+                    addBlock();
                 }
             }
         }
-    }
-    // 4. Wall forces onto the particles and the walls' totals, in the serial loop's order (walls in
-    // turn, candidates in turn): a short loop over the wall contacts only.
-    for (std::size_t wi = 0; wi < walls.size(); ++wi) {
-        const WallCandidateList& list = wallLists_[wi];
-        const WallContactBuffer& buffer = wallBuffers_[wi];
-        Vec3 wallForce = Vec3::Zero();
-        Vec3 wallTorque = Vec3::Zero();
-        for (std::size_t k = 0; k < list.particle.size(); ++k) {
-            if (!buffer.touching[k]) {
-                continue;
+        addBlock();
+
+        // 2c. This range's wall contacts, wall by wall; each wall's shares go to its buffers.
+        WallContactBlock& wallBlock = scratch_[team].walls;
+        for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+            const InfiniteWall& wall = walls[wi];
+            WallCandidateList& list = wallLists_[wi];
+            WallContactBuffer& buffer = wallBuffers_[wi];
+            const auto lo =
+                static_cast<std::size_t>(std::lower_bound(list.particle.begin(), list.particle.end(),
+                                                          static_cast<std::uint32_t>(begin)) -
+                                         list.particle.begin());
+            const auto hi =
+                static_cast<std::size_t>(std::lower_bound(list.particle.begin(), list.particle.end(),
+                                                          static_cast<std::uint32_t>(end)) -
+                                         list.particle.begin());
+            auto addWallBlock = [&]() {
+                if (wallBlock.count == 0) {
+                    return;
+                }
+                evaluateWallBlock(wallBlock, wall, Friction, timeStep);
+                for (std::size_t k = 0; k < wallBlock.count; ++k) {
+                    const std::uint32_t i = wallBlock.particle[k];
+                    const std::uint32_t c = wallBlock.entry[k];
+                    const Vec3 f(wallBlock.forceX[k], wallBlock.forceY[k], wallBlock.forceZ[k]);
+                    particles.force[i] += f;
+                    if constexpr (Friction) {
+                        particles.torque[i] +=
+                            Vec3(wallBlock.torqueX[k], wallBlock.torqueY[k], wallBlock.torqueZ[k]);
+                        list.spring[c] =
+                            Vec3(wallBlock.springX[k], wallBlock.springY[k], wallBlock.springZ[k]);
+                    }
+                    buffer.force[c] = f;
+                    buffer.torqueOnWall[c] =
+                        Vec3(wallBlock.wallTorqueX[k], wallBlock.wallTorqueY[k], wallBlock.wallTorqueZ[k]);
+                }
+                wallBlock.count = 0;
+            };
+            wallBlock.count = 0;
+            for (std::size_t k = lo; k < hi; ++k) {
+                const std::uint32_t i = list.particle[k];
+                const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
+                buffer.touching[k] = overlap > 0.0 ? 1 : 0;
+                if (overlap <= 0.0) {
+                    if constexpr (Friction) {
+                        list.spring[k].setZero();
+                    }
+                    continue;
+                }
+                appendWallContact<Friction>(wallBlock, particles, species, wall, i,
+                                            static_cast<std::uint32_t>(k), overlap, list.spring[k]);
+                if (wallBlock.full()) {
+                    addWallBlock();
+                }
             }
-            const std::uint32_t i = list.particle[k];
-            particles.force[i] += buffer.force[k];
-            if constexpr (Friction) {
-                particles.torque[i] += buffer.torqueOnParticle[k];
-            }
-            wallForce -= buffer.force[k];
-            wallTorque -= buffer.torqueOnWall[k];
+            addWallBlock();
         }
-        walls[wi].resetForce();
-        walls[wi].addForce(wallForce, wallTorque);
+#pragma omp barrier
+
+        // 3. Each wall's total, in candidate order.
+#pragma omp for schedule(static, 1)
+        for (std::int64_t wall = 0; wall < static_cast<std::int64_t>(walls.size()); ++wall) {
+            const auto wi = static_cast<std::size_t>(wall);
+            const WallContactBuffer& buffer = wallBuffers_[wi];
+            Vec3 wallForce = Vec3::Zero();
+            Vec3 wallTorque = Vec3::Zero();
+            for (std::size_t k = 0; k < buffer.touching.size(); ++k) {
+                if (buffer.touching[k]) {
+                    wallForce -= buffer.force[k];
+                    wallTorque -= buffer.torqueOnWall[k];
+                }
+            }
+            walls[wi].resetForce();
+            walls[wi].addForce(wallForce, wallTorque);
+        }
     }
 }
 
+template void InteractionHandler::computeForcesOfRange<true>(ParticleHandler&, WallHandler&,
+                                                             const SpeciesHandler&, const Vec3&, double,
+                                                             unsigned);
+template void InteractionHandler::computeForcesOfRange<false>(ParticleHandler&, WallHandler&,
+                                                              const SpeciesHandler&, const Vec3&, double,
+                                                              unsigned);
 template void InteractionHandler::computeForcesInParallel<true>(ParticleHandler&, WallHandler&,
                                                                 const SpeciesHandler&, const Vec3&, double);
 template void InteractionHandler::computeForcesInParallel<false>(ParticleHandler&, WallHandler&,
