@@ -14,7 +14,8 @@ namespace {
 
 class Pour : public DPMBase {
 public:
-    explicit Pour(unsigned threads, std::uint64_t sortInterval = 0) {
+    explicit Pour(unsigned threads, std::uint64_t sortInterval = 0, bool friction = true)
+        : friction_(friction) {
         interactions().setThreadCount(threads);
         setSortInterval(sortInterval);
     }
@@ -22,9 +23,9 @@ public:
         LinearViscoelasticFrictionLaw::Parameters law;
         law.contactTime = 1e-3;
         law.restitution = 0.5;
-        law.slidingFriction = 0.5;
+        law.slidingFriction = friction_ ? 0.5 : 0.0;
         const auto grain = species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
-        law.slidingFriction = 0.3;
+        law.slidingFriction = friction_ ? 0.3 : 0.0;
         const auto wall = species().add({"wall", 0.0, LinearViscoelasticFrictionLaw(law)});
         species().setPairLaw(grain, wall, LinearViscoelasticFrictionLaw(law));
         walls().emplace<InfiniteWall>("base", wall, Vec3(0, 0, -1), Vec3(0, 0, 0));
@@ -40,6 +41,9 @@ public:
         random() = RandomGenerator(3);
         insertRandomSpheres(particles(), {Vec3(0, 0, 0), Vec3(0.03, 0.03, 0.12)}, insertion, random());
     }
+
+private:
+    bool friction_;
 };
 
 bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -90,4 +94,22 @@ TEST(ThreadIndependence, SortingByCellKeepsTheRunIndependentOfTheThreadCount) {
     unsorted.initialize();
     EXPECT_EQ(serial.particles().size(), unsorted.particles().size());
     EXPECT_NEAR(serial.particles().totalMass(), unsorted.particles().totalMass(), 1e-15);
+}
+
+TEST(ThreadIndependence, FrictionlessKernelsAreThreadIndependentToo) {
+    // Without friction the force loops run their frictionless versions (no springs, no torques).
+    Pour serial(1, 0, false), two(2, 0, false);
+    for (int step = 0; step < 4000; ++step) {
+        serial.timeStep();
+        two.timeStep();
+    }
+    EXPECT_GT(serial.contactStatistics().particleContacts, 100u);
+    EXPECT_TRUE(sameBits(serial.particles().position, two.particles().position));
+    EXPECT_TRUE(sameBits(serial.particles().velocity, two.particles().velocity));
+    EXPECT_TRUE(sameBits(serial.particles().force, two.particles().force));
+    for (std::size_t w = 0; w < serial.walls().size(); ++w) {
+        EXPECT_EQ(std::memcmp(serial.walls()[w].force().data(), two.walls()[w].force().data(), sizeof(Vec3)),
+                  0)
+            << "wall " << w;
+    }
 }
