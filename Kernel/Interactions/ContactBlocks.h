@@ -162,28 +162,42 @@ struct WallContactBlock {
     b.radiusSum[k] = radiusSum;
 }
 
-/// Fills in the rest of slot k's inputs (radii, masses, velocities, the spring, the law) from the
-/// particles.
+/// What a pair needs of its first particle i, read once for its whole row of partners.
+struct RowParticle {
+    /// Reads particle i.
+    RowParticle(const ParticleHandler& particles, std::uint32_t i)
+        : index(i), radius(particles.radius[i]), inverseMass(particles.inverseMass[i]),
+          velocity(particles.velocity[i]), angularVelocity(particles.angularVelocity[i]),
+          species(particles.species[i]) {}
+    std::uint32_t index;  ///< i
+    double radius;        ///< r_i
+    double inverseMass;   ///< 1 / m_i
+    Vec3 velocity;        ///< v_i
+    Vec3 angularVelocity; ///< omega_i
+    SpeciesIndex species; ///< the species of i
+};
+
+/// Appends the touching pair (i, j), entry e of the neighbour list with spring `spring`, to the
+/// block. `separation` is x_i - x_j as the caller's touch test computed it.
 template <bool Friction>
-[[gnu::always_inline]] inline void gatherPairInput(PairContactBlock& b, std::size_t k,
-                                                   const ParticleHandler& particles,
-                                                   const SpeciesHandler& species, const Vec3& spring) {
-    const std::uint32_t i = b.first[k];
-    const std::uint32_t j = b.second[k];
-    b.radiusI[k] = particles.radius[i];
+[[gnu::always_inline]] inline void appendPair(PairContactBlock& b, const ParticleHandler& particles,
+                                              const SpeciesHandler& species, const RowParticle& first,
+                                              std::uint32_t j, std::uint32_t e, const Vec3& separation,
+                                              double distanceSquared, double radiusSum, const Vec3& spring) {
+    stagePair(b, first.index, j, e, separation, distanceSquared, radiusSum);
+    const std::size_t k = b.count++;
+    b.radiusI[k] = first.radius;
     b.radiusJ[k] = particles.radius[j];
-    b.inverseMassSum[k] = particles.inverseMass[i] + particles.inverseMass[j];
-    const Vec3& vi = particles.velocity[i];
+    b.inverseMassSum[k] = first.inverseMass + particles.inverseMass[j];
     const Vec3& vj = particles.velocity[j];
-    b.velocityDifferenceX[k] = vi.x() - vj.x();
-    b.velocityDifferenceY[k] = vi.y() - vj.y();
-    b.velocityDifferenceZ[k] = vi.z() - vj.z();
+    b.velocityDifferenceX[k] = first.velocity.x() - vj.x();
+    b.velocityDifferenceY[k] = first.velocity.y() - vj.y();
+    b.velocityDifferenceZ[k] = first.velocity.z() - vj.z();
     if constexpr (Friction) {
-        const Vec3& wi = particles.angularVelocity[i];
         const Vec3& wj = particles.angularVelocity[j];
-        b.angularVelocityIX[k] = wi.x();
-        b.angularVelocityIY[k] = wi.y();
-        b.angularVelocityIZ[k] = wi.z();
+        b.angularVelocityIX[k] = first.angularVelocity.x();
+        b.angularVelocityIY[k] = first.angularVelocity.y();
+        b.angularVelocityIZ[k] = first.angularVelocity.z();
         b.angularVelocityJX[k] = wj.x();
         b.angularVelocityJY[k] = wj.y();
         b.angularVelocityJZ[k] = wj.z();
@@ -191,19 +205,7 @@ template <bool Friction>
         b.springY[k] = spring.y();
         b.springZ[k] = spring.z();
     }
-    b.law.laws[k] = &species.pairLaw(particles.species[i], particles.species[j]);
-}
-
-/// Appends the touching pair (i, j), entry e of the neighbour list with spring `spring`, to the
-/// block. `separation` is x_i - x_j as the caller's touch test computed it.
-template <bool Friction>
-[[gnu::always_inline]] inline void appendPair(PairContactBlock& b, const ParticleHandler& particles,
-                                              const SpeciesHandler& species, std::uint32_t i, std::uint32_t j,
-                                              std::uint32_t e, const Vec3& separation, double distanceSquared,
-                                              double radiusSum, const Vec3& spring) {
-    stagePair(b, i, j, e, separation, distanceSquared, radiusSum);
-    gatherPairInput<Friction>(b, b.count, particles, species, spring);
-    ++b.count;
+    b.law.laws[k] = &species.pairLaw(first.species, particles.species[j]);
 }
 
 /// Adds an evaluated block to the particles in block order (+force and torque to i, -force and

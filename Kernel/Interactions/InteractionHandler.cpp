@@ -259,19 +259,19 @@ void InteractionHandler::computePairForces(ParticleHandler& particles, const Spe
     Vec3* const spring = pairs_.spring.data();
     for (std::uint32_t i = 0; i < n; ++i) {
         const Vec3 xi = position[i];
-        const double ri = radius[i];
+        const RowParticle row(particles, i);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
             const std::uint32_t j = partner[e];
             const Vec3 separation = xi - position[j];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = ri + radius[j];
+            const double radiusSum = row.radius + radius[j];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
                     spring[e].setZero(); // an open contact forgets
                 }
                 continue;
             }
-            appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared, radiusSum,
+            appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared, radiusSum,
                                  spring[e]);
             if (block.full()) {
                 evaluatePairs<Friction>(block, particles, timeStep, spring);

@@ -130,9 +130,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             block.count = 0;
         };
         block.count = 0;
-        for (std::int64_t row = begin; row < end; ++row) {
-            const auto i = static_cast<std::uint32_t>(row);
+        for (std::int64_t index = begin; index < end; ++index) {
+            const auto i = static_cast<std::uint32_t>(index);
             const Vec3 xi = position[i];
+            const RowParticle row(particles, i);
             for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
                 const std::uint32_t j = partner[e];
                 if (j < end) {
@@ -140,7 +141,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 }
                 const Vec3 separation = xi - position[j];
                 const double distanceSquared = separation.squaredNorm();
-                const double radiusSum = radius[i] + radius[j];
+                const double radiusSum = row.radius + radius[j];
                 const bool touching = distanceSquared < radiusSum * radiusSum;
                 pairTouching[e] = touching ? 1 : 0;
                 if (!touching) {
@@ -149,7 +150,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     }
                     continue;
                 }
-                appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared,
+                appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
                                      radiusSum, spring[e]);
                 if (block.full()) {
                     storeCrossing();
@@ -206,9 +207,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             addPairBlock<Friction, true>(block, particles, spring);
         };
         block.count = 0;
-        for (std::int64_t row = begin; row < end; ++row) {
-            const auto i = static_cast<std::uint32_t>(row);
+        for (std::int64_t index = begin; index < end; ++index) {
+            const auto i = static_cast<std::uint32_t>(index);
             const Vec3 xi = position[i];
+            const RowParticle row(particles, i);
             for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
                 const std::uint32_t j = partner[e];
                 if (j >= end) {
@@ -227,7 +229,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 }
                 const Vec3 separation = xi - position[j];
                 const double distanceSquared = separation.squaredNorm();
-                const double radiusSum = radius[i] + radius[j];
+                const double radiusSum = row.radius + radius[j];
                 if (distanceSquared >= radiusSum * radiusSum) {
                     if constexpr (Friction) {
                         spring[e].setZero();
@@ -235,7 +237,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     continue;
                 }
                 block.updatesPartner[block.count] = 1;
-                appendPair<Friction>(block, particles, species, i, j, e, separation, distanceSquared,
+                appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
                                      radiusSum, spring[e]);
                 if (block.full()) {
                     addBlock();

@@ -90,11 +90,11 @@ TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
                         const auto e = static_cast<std::uint32_t>(k);
                         const double distanceSquared = separation.squaredNorm();
                         if (friction) {
-                            appendPair<true>(block, particles, species, i, i + 1, e, separation,
-                                             distanceSquared, radiusSum, blockSprings[k]);
+                            appendPair<true>(block, particles, species, RowParticle(particles, i), i + 1, e,
+                                             separation, distanceSquared, radiusSum, blockSprings[k]);
                         } else {
-                            appendPair<false>(block, particles, species, i, i + 1, e, separation,
-                                              distanceSquared, radiusSum, blockSprings[k]);
+                            appendPair<false>(block, particles, species, RowParticle(particles, i), i + 1, e,
+                                              separation, distanceSquared, radiusSum, blockSprings[k]);
                         }
                     }
                     evaluatePairBlock(block, friction, dt);
