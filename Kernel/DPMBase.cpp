@@ -216,13 +216,6 @@ void DPMBase::kick(double halfTimeStep) {
     }
 }
 
-void DPMBase::drift() {
-    driftParticles(particles_, timeStep_, interactions_.threadCount());
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-        walls_[w].drift(time_ + timeStep_, timeStep_);
-    }
-}
-
 void DPMBase::timeStep() {
     if (!initialized_) {
         initialize();
@@ -230,8 +223,12 @@ void DPMBase::timeStep() {
     flushSubnormalsToZero();
     actionsBeforeTimeStep();
     const double half = 0.5 * timeStep_;
-    kick(half);
-    drift();
+    // The first half kick and the drift, the particles' parts fused into one loop.
+    kickAndDriftParticles(particles_, half, timeStep_, rotation_, interactions_.threadCount());
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        walls_[w].kick(half);
+        walls_[w].drift(time_ + timeStep_, timeStep_);
+    }
     time_ += timeStep_;
     ++step_;
     if (sortInterval_ > 0 && step_ % sortInterval_ == 0) {

@@ -211,7 +211,6 @@ private:
     int runTimeLoop(RunObserver* observer);
     void checkStability();
     void kick(double halfTimeStep);
-    void drift();
 
     std::optional<Config> config_;
     CsvColumns csvColumns_;

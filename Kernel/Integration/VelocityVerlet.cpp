@@ -33,4 +33,24 @@ void driftParticles(ParticleHandler& particles, double timeStep, unsigned thread
     }
 }
 
+void kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep, bool rotation,
+                           unsigned threads) {
+    const auto n = static_cast<std::int64_t>(particles.size());
+    Vec3* __restrict const position = particles.position.data();
+    Vec3* __restrict const velocity = particles.velocity.data();
+    Vec3* __restrict const angularVelocity = particles.angularVelocity.data();
+    const Vec3* __restrict const force = particles.force.data();
+    const Vec3* __restrict const torque = particles.torque.data();
+    const double* __restrict const inverseMass = particles.inverseMass.data();
+    const double* __restrict const inverseInertia = particles.inverseInertia.data();
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+    for (std::int64_t i = 0; i < n; ++i) {
+        velocity[i] += (halfTimeStep * inverseMass[i]) * force[i];
+        if (rotation) {
+            angularVelocity[i] += (halfTimeStep * inverseInertia[i]) * torque[i];
+        }
+        position[i] += timeStep * velocity[i];
+    }
+}
+
 } // namespace janssen

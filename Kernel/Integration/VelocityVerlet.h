@@ -14,5 +14,9 @@ namespace janssen {
 void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotation, unsigned threads = 1);
 /// x += dt v.
 void driftParticles(ParticleHandler& particles, double timeStep, unsigned threads = 1);
+/// kickParticles then driftParticles in one pass over the particles (one parallel loop instead of
+/// two; each particle's arithmetic, and so the result, is the same).
+void kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep, bool rotation,
+                           unsigned threads = 1);
 
 } // namespace janssen
