@@ -8,8 +8,9 @@
 /// order. Each lane performs exactly the operations of pairContactForce / wallContactForce, in the
 /// same order and without contraction into fused multiply-adds, so the forces are bit for bit those
 /// of the scalar kernels (Tests/Unit/ContactBlocksTest.cpp checks it), and so are the particles'
-/// sums, whose order is unchanged. The scalar kernels remain the reference, used by the parallel
-/// loops' crossing pairs and by the analysis visitors.
+/// sums, whose order is unchanged. The scalar kernels remain the readable reference, used by the
+/// analysis visitor (InteractionHandler::forEachContact). The serial and the parallel force loops
+/// (InteractionHandler.cpp, ParallelForces.cpp) both use the blocks.
 
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"

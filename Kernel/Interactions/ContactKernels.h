@@ -1,9 +1,10 @@
 #pragma once
 /// \file ContactKernels.h
 /// The force of one contact, particle-particle or particle-wall: the physics of
-/// Documentation/Physics.md in one place, called by the serial and the parallel force loops and
-/// by the analysis visitor. Friction is a compile-time switch, so a frictionless scene runs no
-/// tangential code at all.
+/// Documentation/Physics.md in one place, written for one contact at a time. It is the reference:
+/// the force loops run the vectorised copy in ContactBlocks.cpp, which gives the same bits
+/// (Tests/Unit/ContactBlocksTest.cpp), and the analysis visitor (forEachContact) runs this one.
+/// Friction is a compile-time switch, so a frictionless scene runs no tangential code at all.
 
 #include "Interactions/TangentialSpring.h"
 #include "Particles/ParticleHandler.h"
@@ -75,25 +76,6 @@ template <bool Friction>
         contact.force = (stiffness * contact.overlap - damping * normalVelocity) * n;
     }
     return contact;
-}
-
-/// Computes the contact of pair (i, j) and adds it to both partners: +force and its torque to i,
-/// -force and its torque to j. The serial and the parallel loops both call this, so they add the
-/// same terms in the same order.
-template <bool Friction>
-[[gnu::always_inline]] inline void addPairContact(ParticleHandler& particles, std::uint32_t i,
-                                                  std::uint32_t j, Vec3& spring,
-                                                  const SpeciesHandler& species, double timeStep) {
-    const ContactForce contact = pairContactForce<Friction>(particles, i, j, spring, species, timeStep);
-    if (!contact.touching) {
-        return;
-    }
-    particles.force[i] += contact.force;
-    particles.force[j] -= contact.force;
-    if constexpr (Friction) {
-        particles.torque[i] += contact.torqueOnFirst;
-        particles.torque[j] += contact.torqueOnSecond;
-    }
 }
 
 /// The contact between particle i and a planar wall (n from the wall to the particle, the wall's

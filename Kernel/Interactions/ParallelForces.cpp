@@ -18,7 +18,6 @@
 //     order, the walls shared among the threads.
 
 #include "Interactions/ContactBlocks.h"
-#include "Interactions/ContactKernels.h"
 #include "Interactions/InteractionHandler.h"
 #include "Math/FloatingPoint.h"
 
