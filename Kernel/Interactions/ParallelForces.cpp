@@ -131,13 +131,19 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         block.count = 0;
         for (std::int64_t index = begin; index < end; ++index) {
             const auto i = static_cast<std::uint32_t>(index);
+            // A row's partners are sorted, so its crossing pairs are its last ones: find where they
+            // start from the end (most rows have none).
+            std::uint32_t crossingStart = rowStart[i + 1];
+            while (crossingStart > rowStart[i] && partner[crossingStart - 1] >= end) {
+                --crossingStart;
+            }
+            if (crossingStart == rowStart[i + 1]) {
+                continue;
+            }
             const Vec3 xi = position[i];
             const RowParticle row(particles, i);
-            for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
+            for (std::uint32_t e = crossingStart; e < rowStart[i + 1]; ++e) {
                 const std::uint32_t j = partner[e];
-                if (j < end) {
-                    continue;
-                }
                 const Vec3 separation = xi - position[j];
                 const double distanceSquared = separation.squaredNorm();
                 const double radiusSum = row.radius + radius[j];
