@@ -223,18 +223,24 @@ void DPMBase::timeStep() {
     flushSubnormalsToZero();
     actionsBeforeTimeStep();
     const double half = 0.5 * timeStep_;
-    // The first half kick and the drift, the particles' parts fused into one loop.
-    kickAndDriftParticles(particles_, half, timeStep_, rotation_, interactions_.threadCount());
+    // The first half kick and the drift, the particles' parts fused into one loop that also
+    // measures how far they moved since the neighbour list was built.
+    const DisplacementCheck moved =
+        kickAndDriftParticles(particles_, half, timeStep_, rotation_, interactions_.threadCount(),
+                              interactions_.positionsAtLastBuild(particles_.size()));
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(half);
         walls_[w].drift(time_ + timeStep_, timeStep_);
     }
     time_ += timeStep_;
     ++step_;
+    if (moved.nonFinite) {
+        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+    }
     if (sortInterval_ > 0 && step_ % sortInterval_ == 0) {
         interactions_.sortParticlesByCell(particles_);
     }
-    interactions_.rebuildIfNeeded(particles_, walls_);
+    interactions_.rebuildIfNeeded(particles_, walls_, moved.maxSquared);
     interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
     kick(half);
     if (stabilityCheckInterval_ > 0 && step_ % stabilityCheckInterval_ == 0) {

@@ -1,5 +1,6 @@
 #include "Integration/VelocityVerlet.h"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace janssen {
@@ -33,8 +34,8 @@ void driftParticles(ParticleHandler& particles, double timeStep, unsigned thread
     }
 }
 
-void kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep, bool rotation,
-                           unsigned threads) {
+DisplacementCheck kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep,
+                                        bool rotation, unsigned threads, const Vec3* reference) {
     const auto n = static_cast<std::int64_t>(particles.size());
     Vec3* __restrict const position = particles.position.data();
     Vec3* __restrict const velocity = particles.velocity.data();
@@ -43,14 +44,27 @@ void kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, doub
     const Vec3* __restrict const torque = particles.torque.data();
     const double* __restrict const inverseMass = particles.inverseMass.data();
     const double* __restrict const inverseInertia = particles.inverseInertia.data();
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+    double maxSquared = 0.0;
+    bool nonFinite = false;
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) reduction(max                \
+                                                                                          : maxSquared)      \
+    reduction(||                                                                                             \
+              : nonFinite)
     for (std::int64_t i = 0; i < n; ++i) {
         velocity[i] += (halfTimeStep * inverseMass[i]) * force[i];
         if (rotation) {
             angularVelocity[i] += (halfTimeStep * inverseInertia[i]) * torque[i];
         }
         position[i] += timeStep * velocity[i];
+        if (reference != nullptr) {
+            const double displacementSquared = (position[i] - reference[i]).squaredNorm();
+            // NaN fails every comparison: test for "not below", and test each value (a maximum
+            // would drop a NaN).
+            nonFinite = nonFinite || !(displacementSquared < 1e300);
+            maxSquared = std::max(maxSquared, displacementSquared);
+        }
     }
+    return {maxSquared, nonFinite};
 }
 
 } // namespace janssen

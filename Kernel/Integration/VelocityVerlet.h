@@ -14,9 +14,16 @@ namespace janssen {
 void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotation, unsigned threads = 1);
 /// x += dt v.
 void driftParticles(ParticleHandler& particles, double timeStep, unsigned threads = 1);
+/// How far the particles have moved from a reference (the neighbour list's build positions).
+struct DisplacementCheck {
+    double maxSquared = 0.0; ///< the largest |x - x_reference|^2 [m^2]
+    bool nonFinite = false;  ///< some position is NaN or infinite
+};
+
 /// kickParticles then driftParticles in one pass over the particles (one parallel loop instead of
-/// two; each particle's arithmetic, and so the result, is the same).
-void kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep, bool rotation,
-                           unsigned threads = 1);
+/// two; each particle's arithmetic, and so the result, is the same). If `reference` is not null,
+/// also measures the displacements from it (for the neighbour list's skin).
+DisplacementCheck kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep,
+                                        bool rotation, unsigned threads = 1, const Vec3* reference = nullptr);
 
 } // namespace janssen

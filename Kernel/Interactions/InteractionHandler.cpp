@@ -89,31 +89,39 @@ void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
 }
 
 bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls) {
-    bool stale =
-        !valid_ || positionAtBuild_.size() != particles.size() || wallOffsetAtBuild_.size() != walls.size();
+    const Vec3* const positionAtBuild = positionsAtLastBuild(particles.size());
+    if (positionAtBuild == nullptr) {
+        rebuild(particles, walls);
+        return true;
+    }
+    // On as many threads as the kicks and drifts, with the same static split, so that each thread
+    // reads the positions it has just written.
+    const Vec3* const position = particles.position.data();
+    const auto n = static_cast<std::int64_t>(particles.size());
     double maxDisplacementSquared = 0.0;
-    if (!stale) {
-        // On as many threads as the kicks and drifts, with the same static split, so that each
-        // thread reads the positions it has just written (a serial loop here would pull half of
-        // them from the other core's cache every step).
-        const Vec3* const position = particles.position.data();
-        const Vec3* const positionAtBuild = positionAtBuild_.data();
-        const auto n = static_cast<std::int64_t>(particles.size());
-        bool nonFinite = false;
+    bool nonFinite = false;
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)                            \
     reduction(max                                                                                            \
               : maxDisplacementSquared) reduction(||                                                         \
                                                   : nonFinite)
-        for (std::int64_t i = 0; i < n; ++i) {
-            const double displacementSquared = (position[i] - positionAtBuild[i]).squaredNorm();
-            // NaN fails every comparison, so test for "not below" rather than "above", and test each
-            // value: a maximum would drop a NaN.
-            nonFinite = nonFinite || !(displacementSquared < 1e300);
-            maxDisplacementSquared = std::max(maxDisplacementSquared, displacementSquared);
-        }
-        if (nonFinite) {
-            throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
-        }
+    for (std::int64_t i = 0; i < n; ++i) {
+        const double displacementSquared = (position[i] - positionAtBuild[i]).squaredNorm();
+        // NaN fails every comparison, so test for "not below" rather than "above", and test each
+        // value: a maximum would drop a NaN.
+        nonFinite = nonFinite || !(displacementSquared < 1e300);
+        maxDisplacementSquared = std::max(maxDisplacementSquared, displacementSquared);
+    }
+    if (nonFinite) {
+        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+    }
+    return rebuildIfNeeded(particles, walls, maxDisplacementSquared);
+}
+
+bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls,
+                                         double maxDisplacementSquared) {
+    bool stale =
+        positionsAtLastBuild(particles.size()) == nullptr || wallOffsetAtBuild_.size() != walls.size();
+    if (!stale) {
         const double halfSkin = 0.5 * skin_;
         stale = maxDisplacementSquared > halfSkin * halfSkin;
         const double maxDisplacement = std::sqrt(maxDisplacementSquared);

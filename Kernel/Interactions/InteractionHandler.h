@@ -69,6 +69,15 @@ public:
     /// build, or a wall's plane moved so far that a particle could have reached it unseen.
     /// Returns true if it rebuilt. Throws NumericalInstability on a non-finite position.
     bool rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls);
+    /// The same, with the largest squared displacement since the last build already known (the
+    /// time loop measures it while it moves the particles); the caller has checked it is finite.
+    bool rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls,
+                         double maxDisplacementSquared);
+    /// The positions at the last build, or null if the lists are stale or the particle count
+    /// changed since (then the next rebuildIfNeeded rebuilds whatever the displacements).
+    const Vec3* positionsAtLastBuild(std::size_t particleCount) const {
+        return valid_ && positionAtBuild_.size() == particleCount ? positionAtBuild_.data() : nullptr;
+    }
     /// Rebuilds the lists now from linked cells, carrying over every non-zero spring and any given to
     /// restoreSprings. Throws NumericalInstability on a non-finite position.
     void rebuild(const ParticleHandler& particles, const WallHandler& walls);
