@@ -209,13 +209,6 @@ void DPMBase::resumeWithoutForceEvaluation(double timeStep) {
     initialized_ = true;
 }
 
-void DPMBase::kick(double halfTimeStep) {
-    kickParticles(particles_, halfTimeStep, rotation_, interactions_.threadCount());
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-        walls_[w].kick(halfTimeStep);
-    }
-}
-
 void DPMBase::timeStep() {
     if (!initialized_) {
         initialize();
@@ -241,8 +234,15 @@ void DPMBase::timeStep() {
         interactions_.sortParticlesByCell(particles_);
     }
     interactions_.rebuildIfNeeded(particles_, walls_, moved.maxSquared);
-    interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
-    kick(half);
+    // The second half kick: each thread kicks its particles as soon as their forces are final,
+    // inside the force loop's parallel region; then the walls (a free wall needs its total).
+    interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_,
+                                [this, half](std::size_t begin, std::size_t end) {
+                                    kickParticleRange(particles_, half, rotation_, begin, end);
+                                });
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        walls_[w].kick(half);
+    }
     if (stabilityCheckInterval_ > 0 && step_ % stabilityCheckInterval_ == 0) {
         checkStability();
     }

@@ -210,7 +210,6 @@ private:
     /// The time loop of both solve()s; `observer` (may be null) sees every step.
     int runTimeLoop(RunObserver* observer);
     void checkStability();
-    void kick(double halfTimeStep);
 
     std::optional<Config> config_;
     CsvColumns csvColumns_;

@@ -24,6 +24,22 @@ void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotatio
     }
 }
 
+void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rotation, std::size_t begin,
+                       std::size_t end) {
+    Vec3* __restrict const velocity = particles.velocity.data();
+    Vec3* __restrict const angularVelocity = particles.angularVelocity.data();
+    const Vec3* __restrict const force = particles.force.data();
+    const Vec3* __restrict const torque = particles.torque.data();
+    const double* __restrict const inverseMass = particles.inverseMass.data();
+    const double* __restrict const inverseInertia = particles.inverseInertia.data();
+    for (std::size_t i = begin; i < end; ++i) {
+        velocity[i] += (halfTimeStep * inverseMass[i]) * force[i];
+        if (rotation) {
+            angularVelocity[i] += (halfTimeStep * inverseInertia[i]) * torque[i];
+        }
+    }
+}
+
 void driftParticles(ParticleHandler& particles, double timeStep, unsigned threads) {
     const auto n = static_cast<std::int64_t>(particles.size());
     Vec3* __restrict const position = particles.position.data();

@@ -12,6 +12,9 @@ namespace janssen {
 /// v += h F / m, and (if rotation is on) omega += h T / I, on `threads` OpenMP threads (each
 /// particle on its own, so the result does not depend on the thread count).
 void kickParticles(ParticleHandler& particles, double halfTimeStep, bool rotation, unsigned threads = 1);
+/// kickParticles for the particles [begin, end) only, on the calling thread.
+void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rotation, std::size_t begin,
+                       std::size_t end);
 /// x += dt v.
 void driftParticles(ParticleHandler& particles, double timeStep, unsigned threads = 1);
 /// How far the particles have moved from a reference (the neighbour list's build positions).

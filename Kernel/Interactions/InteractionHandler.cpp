@@ -220,15 +220,16 @@ void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const Wa
 }
 
 void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls,
-                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep) {
+                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                       const ParticleRangeAction& afterForces) {
     if (threads_ > 1) {
         if (incomingStart_.size() != particles.size() + 1) {
             buildIncomingIndex(particles.size());
         }
         if (species.anyFriction()) {
-            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep);
+            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, afterForces);
         } else {
-            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep);
+            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, afterForces);
         }
         return;
     }
@@ -245,6 +246,9 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
     } else {
         computePairForces<false>(particles, species, timeStep);
         computeWallForces<false>(particles, walls, species, timeStep);
+    }
+    if (afterForces) {
+        afterForces(0, particles.size());
     }
 }
 

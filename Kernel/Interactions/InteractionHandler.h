@@ -13,6 +13,7 @@
 #include "Walls/WallHandler.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace janssen {
@@ -82,10 +83,16 @@ public:
     /// restoreSprings. Throws NumericalInstability on a non-finite position.
     void rebuild(const ParticleHandler& particles, const WallHandler& walls);
 
+    /// Something to do with a range [begin, end) of particles once their forces are final.
+    using ParticleRangeAction = std::function<void(std::size_t begin, std::size_t end)>;
+
     /// Sets every particle's force to m g plus its contact forces and its torque to the contact
     /// torques, sets each wall's force and torque, and advances the tangential springs by dt.
+    /// If given, `afterForces` is called on ranges that cover every particle once, each as soon as
+    /// its forces are final, on the thread that computed them (the time loop's second half kick
+    /// goes there, saving a parallel loop); it may touch only the particles of its range.
     void computeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
-                       const Vec3& gravity, double timeStep);
+                       const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces = {});
 
     /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
@@ -123,10 +130,12 @@ private:
                            double timeStep);
     template <bool Friction>
     void computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
-                                 const SpeciesHandler& species, const Vec3& gravity, double timeStep);
+                                 const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                 const ParticleRangeAction& afterForces);
     template <bool Friction>
     void computeForcesOfRange(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
-                              const Vec3& gravity, double timeStep, unsigned team);
+                              const Vec3& gravity, double timeStep, unsigned team,
+                              const ParticleRangeAction& afterForces);
     void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     void rebuildWalls(const ParticleHandler& particles, const WallHandler& walls,

@@ -54,7 +54,7 @@ void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
 template <bool Friction>
 void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                                  const SpeciesHandler& species, const Vec3& gravity,
-                                                 double timeStep) {
+                                                 double timeStep, const ParticleRangeAction& afterForces) {
     const auto n = static_cast<std::int64_t>(particles.size());
     pairForce_.resize(pairs_.size());
     pairTouching_.resize(pairs_.size());
@@ -81,7 +81,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 #else
         const unsigned team = 0;
 #endif
-        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team);
+        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
     }
 }
 
@@ -91,7 +91,8 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 template <bool Friction>
 void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHandler& walls,
                                               const SpeciesHandler& species, const Vec3& gravity,
-                                              double timeStep, unsigned team) {
+                                              double timeStep, unsigned team,
+                                              const ParticleRangeAction& afterForces) {
     const Vec3* const position = particles.position.data();
     const double* const radius = particles.radius.data();
     const std::uint32_t* const rowStart = pairs_.rowStart.data();
@@ -306,6 +307,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             }
             addWallBlock();
         }
+        // This range's forces are final: no other thread adds to them any more.
+        if (afterForces) {
+            afterForces(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
+        }
 #pragma omp barrier
 
         // 3. Each wall's total, in candidate order.
@@ -329,13 +334,15 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
 
 template void InteractionHandler::computeForcesOfRange<true>(ParticleHandler&, WallHandler&,
                                                              const SpeciesHandler&, const Vec3&, double,
-                                                             unsigned);
+                                                             unsigned, const ParticleRangeAction&);
 template void InteractionHandler::computeForcesOfRange<false>(ParticleHandler&, WallHandler&,
                                                               const SpeciesHandler&, const Vec3&, double,
-                                                              unsigned);
+                                                              unsigned, const ParticleRangeAction&);
 template void InteractionHandler::computeForcesInParallel<true>(ParticleHandler&, WallHandler&,
-                                                                const SpeciesHandler&, const Vec3&, double);
+                                                                const SpeciesHandler&, const Vec3&, double,
+                                                                const ParticleRangeAction&);
 template void InteractionHandler::computeForcesInParallel<false>(ParticleHandler&, WallHandler&,
-                                                                 const SpeciesHandler&, const Vec3&, double);
+                                                                 const SpeciesHandler&, const Vec3&, double,
+                                                                 const ParticleRangeAction&);
 
 } // namespace janssen
