@@ -168,8 +168,8 @@ private:
 
     // Each thread's scratch blocks of the force loops (ContactBlocks.h), on the heap (about 40 KiB),
     // so that the handler stays copyable. The padding keeps one thread's blocks off the cache lines
-    // of the next one's, including the lines the hardware prefetches in pairs: without it the
-    // thread whose block came second ran its pairs 1.5 times slower (measured, Performance.md).
+    // of the next one's, including lines the hardware prefetches in pairs (Performance.md, "Two
+    // threads", for what was measured).
     struct ForceScratch {
         PairContactBlock pairs;
         WallContactBlock walls;
