@@ -184,12 +184,12 @@ void timeStepParts(PaperBed& bed, const BenchmarkSettings& settings, double rate
     for (std::size_t r = 0; r < settings.repeats; ++r) {
         rotating.push_back(seconds([&] {
             for (std::size_t s = 0; s < 2 * settings.steps; ++s) {
-                kickParticles(particles, s % 2 == 0 ? half : -half, true);
+                kickParticleRange(particles, s % 2 == 0 ? half : -half, true, 0, particles.size());
             }
         }));
         fixed.push_back(seconds([&] {
             for (std::size_t s = 0; s < 2 * settings.steps; ++s) {
-                kickParticles(particles, s % 2 == 0 ? half : -half, false);
+                kickParticleRange(particles, s % 2 == 0 ? half : -half, false, 0, particles.size());
             }
         }));
     }
