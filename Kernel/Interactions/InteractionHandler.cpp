@@ -1,9 +1,7 @@
 #include "Interactions/InteractionHandler.h"
 
 #include "Interactions/ContactBlocks.h"
-#include "Interactions/ContactKernels.h"
 #include "Interactions/NumericalInstability.h"
-#include "Interactions/TangentialSpring.h"
 
 #include <algorithm>
 #include <cmath>

@@ -13,7 +13,8 @@
 //  2. (after a barrier) it sums each of its particles in the serial order: m g, the buffered
 //     crossing contributions of lower ranges (their rows precede the whole range), then its rows,
 //     whose crossing pairs come from the buffers and whose other pairs are evaluated here, in
-//     blocks (ContactBlocks.h), then its particles' wall contacts, wall by wall;
+//     blocks (ContactBlocks.h), then its particles' wall contacts, wall by wall; their forces are
+//     then final, and it hands its range to computeForces' afterForces (the second half kick);
 //  3. (after a barrier) each wall's total is summed from the wall contacts' buffers in candidate
 //     order, the walls shared among the threads.
 
