@@ -114,8 +114,10 @@ int main(int argc, char** argv) {
             return 0;
         }
         const RestartData bed = readRestartFile(bedFile);
-        std::printf("%10s %14s %12s %12s %14s %10s\n", "N", "pts/s median", "min", "max", "ns/pts",
-                    "B/particle");
+        // The last two columns tell how much of the bed is at rest: contacts per particle (pair and
+        // wall contacts after the timed steps) and the mean kinetic energy per particle.
+        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s\n", "N", "pts/s median", "min", "max", "ns/pts",
+                    "B/particle", "contacts/p", "E_kin/p [J]");
         for (std::size_t copies : parseList(copiesText)) {
             const double memoryBefore = peakResidentBytes();
             TiledBed tiled(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, threads);
@@ -139,8 +141,12 @@ int main(int argc, char** argv) {
             // The peak only grows; a case smaller than an earlier one shows 0 (run sizes in increasing
             // order).
             const double bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / n;
-            std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f\n", n, median, rates.front(), rates.back(),
-                        1e9 / median, bytesPerParticle);
+            const ContactStatistics contacts = tiled.contactStatistics();
+            const double contactsPerParticle =
+                static_cast<double>(contacts.particleContacts + contacts.wallContacts) / n;
+            std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g\n", n, median, rates.front(),
+                        rates.back(), 1e9 / median, bytesPerParticle, contactsPerParticle,
+                        tiled.particles().kineticEnergy() / n);
         }
     } catch (const std::exception& error) {
         std::cerr << "error: " << error.what() << "\n";

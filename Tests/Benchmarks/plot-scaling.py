@@ -24,8 +24,8 @@ def main():
     with open(args.table) as stream:
         for line in stream:
             fields = line.split()
-            if len(fields) == 6 and fields[0].replace(".", "").isdigit():
-                rows.append([float(f) for f in fields])
+            if len(fields) >= 6 and fields[0].replace(".", "").isdigit():
+                rows.append([float(f) for f in fields[:6]])
     if not rows:
         sys.exit(f"error: '{args.table}' holds no scaling-benchmark rows")
     data = np.array(rows)
