@@ -8,6 +8,7 @@
 /// of the peak resident set while building and running that case, over N).
 ///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
+///     [--sort-interval N]
 
 #include "DPMBase.h"
 #include "IO/RestartFile.h"
@@ -64,11 +65,26 @@ public:
             std::sort(order.begin(), order.end());
         }
         particles().reserve(order.size() * copies);
+        // Every other copy is the mirror image (x -> -x) of the bed, so that at each seam a grain
+        // that leaned on the removed side wall meets its own mirror image: the pair's normal force
+        // equals the wall's (twice the overlap at half the effective mass), and the seam holds.
+        // Plain shifted copies lose that support and loosen (0.05 contacts per particle instead of
+        // 2 after a few hundred steps, measured).
         for (std::size_t c = 0; c < copies; ++c) {
-            const Vec3 shift(w * static_cast<double>(c), 0, 0);
+            const bool mirrored = c % 2 == 1;
+            const double origin = w * static_cast<double>(mirrored ? c + 1 : c);
             for (std::size_t i : order) {
-                particles().add(bed.particles.position[i] + shift, bed.particles.radius[i], glass, 2500.0,
-                                bed.particles.velocity[i], bed.particles.angularVelocity[i]);
+                Vec3 x = bed.particles.position[i];
+                Vec3 v = bed.particles.velocity[i];
+                Vec3 omega = bed.particles.angularVelocity[i];
+                if (mirrored) {
+                    x.x() = -x.x();
+                    v.x() = -v.x();
+                    omega.y() = -omega.y(); // an angular velocity is a pseudovector
+                    omega.z() = -omega.z();
+                }
+                x.x() += origin;
+                particles().add(x, bed.particles.radius[i], glass, 2500.0, v, omega);
             }
         }
         interactions().setThreadCount(threads);
@@ -95,6 +111,7 @@ int main(int argc, char** argv) {
     std::size_t repeats = 3;
     std::size_t warmup = 200;
     unsigned threads = 1;
+    std::uint64_t sortInterval = 0;
     po::options_description options("scaling-benchmark options");
     options.add_options()("help", "show this help")("bed", po::value(&bedFile)->default_value(bedFile),
                                                     "settled bed written by settled-bed-benchmark")(
@@ -104,7 +121,9 @@ int main(int argc, char** argv) {
         "repeats", po::value(&repeats)->default_value(repeats),
         "timed repeats per size")("warmup", po::value(&warmup)->default_value(warmup),
                                   "untimed steps before timing (the seams settle)")(
-        "threads", po::value(&threads)->default_value(threads), "OpenMP threads");
+        "threads", po::value(&threads)->default_value(threads), "OpenMP threads")(
+        "sort-interval", po::value(&sortInterval)->default_value(sortInterval),
+        "renumber the particles by cell before timing and every this many steps (0: never)");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -122,6 +141,10 @@ int main(int argc, char** argv) {
             const double memoryBefore = peakResidentBytes();
             TiledBed tiled(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, threads);
             tiled.initialize();
+            if (sortInterval > 0) {
+                tiled.setSortInterval(sortInterval);
+                tiled.interactions().sortParticlesByCell(tiled.particles());
+            }
             for (std::size_t s = 0; s < warmup; ++s) {
                 tiled.timeStep();
             }
