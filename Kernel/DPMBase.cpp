@@ -194,8 +194,7 @@ void DPMBase::initialize() {
 }
 
 void DPMBase::refreshForces() {
-    interactions_.invalidate();
-    interactions_.rebuildIfNeeded(particles_, walls_);
+    interactions_.rebuild(particles_, walls_);
     interactions_.computeForces(particles_, walls_, species_, gravity_, 0.0);
 }
 

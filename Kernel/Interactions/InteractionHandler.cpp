@@ -92,25 +92,16 @@ bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const
         rebuild(particles, walls);
         return true;
     }
-    // On as many threads as the kicks and drifts, with the same static split, so that each thread
-    // reads the positions it has just written.
-    const Vec3* const position = particles.position.data();
-    const auto n = static_cast<std::int64_t>(particles.size());
+    // Outside the time loop (which measures the displacements while it drifts), so one thread.
     double maxDisplacementSquared = 0.0;
-    bool nonFinite = false;
-#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)                            \
-    reduction(max                                                                                            \
-              : maxDisplacementSquared) reduction(||                                                         \
-                                                  : nonFinite)
-    for (std::int64_t i = 0; i < n; ++i) {
-        const double displacementSquared = (position[i] - positionAtBuild[i]).squaredNorm();
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        const double displacementSquared = (particles.position[i] - positionAtBuild[i]).squaredNorm();
         // NaN fails every comparison, so test for "not below" rather than "above", and test each
-        // value: a maximum would drop a NaN.
-        nonFinite = nonFinite || !(displacementSquared < 1e300);
+        // value: std::max(a, NaN) returns a, so the maximum would drop a NaN.
+        if (!(displacementSquared < 1e300)) {
+            throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+        }
         maxDisplacementSquared = std::max(maxDisplacementSquared, displacementSquared);
-    }
-    if (nonFinite) {
-        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
     }
     return rebuildIfNeeded(particles, walls, maxDisplacementSquared);
 }
