@@ -1,68 +1,151 @@
 #include "Integration/VelocityVerlet.h"
 
+#include "Math/FloatingPoint.h"
+#include "Math/VectorClones.h"
+
 #include <algorithm>
 #include <cstdint>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 namespace janssen {
 
 namespace {
 
-/// The arrays a half kick reads and writes, as restrict-qualified pointers: they never overlap,
-/// and saying so lets the compiler keep them in registers and vectorise.
-struct KickArrays {
-    explicit KickArrays(ParticleHandler& particles)
-        : velocity(particles.velocity.data()), angularVelocity(particles.angularVelocity.data()),
-          force(particles.force.data()), torque(particles.torque.data()),
-          inverseMass(particles.inverseMass.data()), inverseInertia(particles.inverseInertia.data()) {}
-    /// v += h F / m and, with rotation, omega += h T / I for particle i.
-    void kick(std::size_t i, double halfTimeStep, bool rotation) const {
-        velocity[i] += (halfTimeStep * inverseMass[i]) * force[i];
-        if (rotation) {
-            angularVelocity[i] += (halfTimeStep * inverseInertia[i]) * torque[i];
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "the kicks read arrays of Vec3 as flat arrays of doubles");
+
+/// The particle arrays of a kick and drift as flat arrays of doubles (x, y, z of particle i at 3i,
+/// 3i + 1, 3i + 2): plain pointers in locals are what lets the compiler vectorise the loops below
+/// (through the Vec3 arrays of the handler it reloaded every pointer in every iteration).
+struct FlatArrays {
+    explicit FlatArrays(ParticleHandler& particles, const Vec3* referencePositions = nullptr)
+        : velocity(particles.velocity.data()->data()),
+          angularVelocity(particles.angularVelocity.data()->data()),
+          position(particles.position.data()->data()), force(particles.force.data()->data()),
+          torque(particles.torque.data()->data()), inverseMass(particles.inverseMass.data()),
+          inverseInertia(particles.inverseInertia.data()),
+          reference(referencePositions == nullptr ? nullptr : referencePositions->data()) {}
+    double* velocity;
+    double* angularVelocity;
+    double* position;
+    const double* force;
+    const double* torque;
+    const double* inverseMass;
+    const double* inverseInertia;
+    const double* reference;
+};
+
+/// v += (h / m) F, or omega += (h / I) T, for the particles [begin, end): the operations of
+/// `v += (h * inverseMass) * F` on a Vec3, component by component.
+[[gnu::always_inline]] inline void kickVectors(double* __restrict vector, const double* __restrict rate,
+                                               const double* __restrict inverseInertia, double halfTimeStep,
+                                               std::size_t begin, std::size_t end) {
+#pragma omp simd
+    for (std::size_t i = begin; i < end; ++i) {
+        const double scale = halfTimeStep * inverseInertia[i];
+        vector[3 * i] += scale * rate[3 * i];
+        vector[3 * i + 1] += scale * rate[3 * i + 1];
+        vector[3 * i + 2] += scale * rate[3 * i + 2];
+    }
+}
+
+/// The half kick of the velocities, the drift, and (if MeasureDisplacement) the largest squared
+/// displacement from the reference and the sum of all of them (a NaN or infinity anywhere makes
+/// the sum non-finite; the maximum alone would drop a NaN).
+template <bool MeasureDisplacement>
+[[gnu::always_inline]] inline void kickAndDriftVelocities(const FlatArrays& a, double halfTimeStep,
+                                                          double timeStep, std::size_t begin, std::size_t end,
+                                                          double& maxSquared, double& sumSquared) {
+    double* __restrict const velocity = a.velocity;
+    double* __restrict const position = a.position;
+    const double* __restrict const force = a.force;
+    const double* __restrict const inverseMass = a.inverseMass;
+    const double* __restrict const reference = a.reference;
+    double largest = 0.0;
+    double sum = 0.0;
+#pragma omp simd reduction(max : largest) reduction(+ : sum)
+    for (std::size_t i = begin; i < end; ++i) {
+        const double scale = halfTimeStep * inverseMass[i];
+        const double vx = velocity[3 * i] + scale * force[3 * i];
+        const double vy = velocity[3 * i + 1] + scale * force[3 * i + 1];
+        const double vz = velocity[3 * i + 2] + scale * force[3 * i + 2];
+        velocity[3 * i] = vx;
+        velocity[3 * i + 1] = vy;
+        velocity[3 * i + 2] = vz;
+        const double x = position[3 * i] + timeStep * vx;
+        const double y = position[3 * i + 1] + timeStep * vy;
+        const double z = position[3 * i + 2] + timeStep * vz;
+        position[3 * i] = x;
+        position[3 * i + 1] = y;
+        position[3 * i + 2] = z;
+        if constexpr (MeasureDisplacement) {
+            const double dx = x - reference[3 * i];
+            const double dy = y - reference[3 * i + 1];
+            const double dz = z - reference[3 * i + 2];
+            const double squared = dx * dx + dy * dy + dz * dz;
+            largest = std::max(largest, squared);
+            sum += squared;
         }
     }
-    Vec3* __restrict velocity;
-    Vec3* __restrict angularVelocity;
-    const Vec3* __restrict force;
-    const Vec3* __restrict torque;
-    const double* __restrict inverseMass;
-    const double* __restrict inverseInertia;
-};
+    maxSquared = std::max(maxSquared, largest);
+    sumSquared += sum;
+}
+
+JANSSEN_VECTOR_CLONES void kickRange(const FlatArrays& a, double halfTimeStep, bool rotation,
+                                     std::size_t begin, std::size_t end) {
+    kickVectors(a.velocity, a.force, a.inverseMass, halfTimeStep, begin, end);
+    if (rotation) {
+        kickVectors(a.angularVelocity, a.torque, a.inverseInertia, halfTimeStep, begin, end);
+    }
+}
+
+JANSSEN_VECTOR_CLONES void kickAndDriftRange(const FlatArrays& a, double halfTimeStep, double timeStep,
+                                             bool rotation, std::size_t begin, std::size_t end,
+                                             double& maxSquared, double& sumSquared) {
+    if (a.reference != nullptr) {
+        kickAndDriftVelocities<true>(a, halfTimeStep, timeStep, begin, end, maxSquared, sumSquared);
+    } else {
+        kickAndDriftVelocities<false>(a, halfTimeStep, timeStep, begin, end, maxSquared, sumSquared);
+    }
+    if (rotation) {
+        kickVectors(a.angularVelocity, a.torque, a.inverseInertia, halfTimeStep, begin, end);
+    }
+}
 
 } // namespace
 
 void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rotation, std::size_t begin,
                        std::size_t end) {
-    const KickArrays arrays(particles);
-    for (std::size_t i = begin; i < end; ++i) {
-        arrays.kick(i, halfTimeStep, rotation);
+    if (begin >= end) {
+        return;
     }
+    kickRange(FlatArrays(particles), halfTimeStep, rotation, begin, end);
 }
 
 DisplacementCheck kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep,
                                         bool rotation, unsigned threads, const Vec3* reference) {
-    const auto n = static_cast<std::int64_t>(particles.size());
-    const KickArrays arrays(particles);
-    Vec3* __restrict const position = particles.position.data();
-    double maxSquared = 0.0;
-    bool nonFinite = false;
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1) reduction(max                \
-                                                                                          : maxSquared)      \
-    reduction(||                                                                                             \
-              : nonFinite)
-    for (std::int64_t k = 0; k < n; ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        arrays.kick(i, halfTimeStep, rotation);
-        position[i] += timeStep * arrays.velocity[i];
-        if (reference != nullptr) {
-            const double displacementSquared = (position[i] - reference[i]).squaredNorm();
-            // NaN fails every comparison: test for "not below", and test each value (a maximum
-            // would drop a NaN).
-            nonFinite = nonFinite || !(displacementSquared < 1e300);
-            maxSquared = std::max(maxSquared, displacementSquared);
-        }
+    const std::size_t n = particles.size();
+    if (n == 0) {
+        return {};
     }
-    return {maxSquared, nonFinite};
+    const FlatArrays arrays(particles, reference);
+    double maxSquared = 0.0;
+    double sumSquared = 0.0;
+#pragma omp parallel num_threads(threads) if (threads > 1) reduction(max : maxSquared) reduction(+ : sumSquared)
+    {
+        std::size_t team = 0;
+        std::size_t teams = 1;
+#if defined(_OPENMP)
+        team = static_cast<std::size_t>(omp_get_thread_num());
+        teams = static_cast<std::size_t>(omp_get_num_threads());
+#endif
+        flushSubnormalsToZero(); // per thread (Math/FloatingPoint.h)
+        kickAndDriftRange(arrays, halfTimeStep, timeStep, rotation, n * team / teams, n * (team + 1) / teams,
+                          maxSquared, sumSquared);
+    }
+    return {maxSquared, reference != nullptr && !(sumSquared < 1e300)};
 }
 
 } // namespace janssen

@@ -1,23 +1,15 @@
 #include "Interactions/ContactBlocks.h"
+#include "Math/VectorClones.h"
 
 #include <cmath>
 
-// On x86-64 with GCC, each block function is compiled three times (baseline SSE2, AVX2, AVX-512)
-// and the loader picks the widest the CPU has, so a default build uses the whole vector unit.
-// The project builds with -ffp-contract=off, so the wider versions form no fused multiply-adds and
-// round exactly as the scalar kernels do.
+// The block functions are compiled for SSE2, AVX2 and AVX-512 (Math/VectorClones.h).
 //
 // The speed depends on GCC vectorising the two loops below (with two lanes instead of eight, the
 // settled bed ran at half the speed; Documentation/Performance.md). Small changes can stop it: folding the
 // shared frictional part of the pair and wall loops into one helper returning a struct did. After a change,
 // check that every variant still says "loop vectorized", with the release flags (-std=c++20 -O3 -fopenmp
 // -fno-math-errno -ffp-contract=off, the Kernel and Eigen include folders) and -fopt-info-vec-optimized.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__) &&                 \
-    !defined(__SANITIZE_ADDRESS__)
-#define JANSSEN_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define JANSSEN_VECTOR_CLONES
-#endif
 
 namespace janssen {
 
