@@ -217,9 +217,9 @@ void DPMBase::timeStep() {
     const double half = 0.5 * timeStep_;
     // The first half kick and the drift, the particles' parts fused into one loop that also
     // measures how far they moved since the neighbour list was built.
-    const DisplacementCheck moved =
-        kickAndDriftParticles(particles_, half, timeStep_, rotation_, interactions_.threadCount(),
-                              interactions_.positionsAtLastBuild(particles_.size()));
+    const DisplacementCheck moved = kickAndDriftParticles(
+        particles_, half, timeStep_, rotation_, interactions_.threadRanges(particles_.size()),
+        interactions_.positionsAtLastBuild(particles_.size()));
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(half);
         walls_[w].drift(time_ + timeStep_, timeStep_);

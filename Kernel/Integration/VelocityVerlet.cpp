@@ -125,7 +125,8 @@ void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rot
 }
 
 DisplacementCheck kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep,
-                                        bool rotation, unsigned threads, const Vec3* reference) {
+                                        bool rotation, const std::vector<std::int64_t>& rangeStart,
+                                        const Vec3* reference) {
     const std::size_t n = particles.size();
     if (n == 0) {
         return {};
@@ -133,17 +134,22 @@ DisplacementCheck kickAndDriftParticles(ParticleHandler& particles, double halfT
     const FlatArrays arrays(particles, reference);
     double maxSquared = 0.0;
     double sumSquared = 0.0;
-#pragma omp parallel num_threads(threads) if (threads > 1) reduction(max : maxSquared) reduction(+ : sumSquared)
+    const int teams = rangeStart.size() > 2 ? static_cast<int>(rangeStart.size() - 1) : 1;
+#pragma omp parallel num_threads(teams) if (teams > 1) reduction(max : maxSquared) reduction(+ : sumSquared)
     {
-        std::size_t team = 0;
-        std::size_t teams = 1;
+        std::size_t begin = 0;
+        std::size_t end = n;
 #if defined(_OPENMP)
-        team = static_cast<std::size_t>(omp_get_thread_num());
-        teams = static_cast<std::size_t>(omp_get_num_threads());
+        if (teams > 1) {
+            const auto team = static_cast<std::size_t>(omp_get_thread_num());
+            begin = static_cast<std::size_t>(rangeStart[team]);
+            end = static_cast<std::size_t>(rangeStart[team + 1]);
+        }
 #endif
         flushSubnormalsToZero(); // per thread (Math/FloatingPoint.h)
-        kickAndDriftRange(arrays, halfTimeStep, timeStep, rotation, n * team / teams, n * (team + 1) / teams,
-                          maxSquared, sumSquared);
+        if (begin < end) {
+            kickAndDriftRange(arrays, halfTimeStep, timeStep, rotation, begin, end, maxSquared, sumSquared);
+        }
     }
     return {maxSquared, reference != nullptr && !(sumSquared < 1e300)};
 }

@@ -7,6 +7,9 @@
 
 #include "Particles/ParticleHandler.h"
 
+#include <cstdint>
+#include <vector>
+
 namespace janssen {
 
 /// The half kick v += h F / m and, if rotation is on, omega += h T / I, for the particles
@@ -22,9 +25,11 @@ struct DisplacementCheck {
 };
 
 /// The first half kick (kickParticleRange) and the drift x += dt v, in one parallel loop over the
-/// particles on `threads` OpenMP threads. If `reference` is not null, also measures the
+/// particles: on one OpenMP thread per range, thread t taking [rangeStart[t], rangeStart[t + 1])
+/// (empty: all particles on the calling thread). If `reference` is not null, also measures the
 /// displacements from it (for the neighbour list's skin).
 DisplacementCheck kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep,
-                                        bool rotation, unsigned threads = 1, const Vec3* reference = nullptr);
+                                        bool rotation, const std::vector<std::int64_t>& rangeStart = {},
+                                        const Vec3* reference = nullptr);
 
 } // namespace janssen

@@ -8,6 +8,7 @@
 #include "Interactions/ContactKernels.h"
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
+#include "Interactions/ThreadRangeBalancer.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/WallHandler.h"
@@ -58,6 +59,16 @@ public:
     void setThreadCount(unsigned threads) { threads_ = threads > 0 ? threads : 1; }
     /// The number of threads of the force loops.
     unsigned threadCount() const { return threads_; }
+    /// The particle ranges of the threads for the next force loop (ThreadRangeBalancer.h): thread t
+    /// owns [ranges[t], ranges[t + 1]). The time loop's kick and drift use the same split.
+    const std::vector<std::int64_t>& threadRanges(std::size_t particleCount) {
+        return balancer_.ranges(particleCount, threads_);
+    }
+    /// Fixes the threads' shares of the particles instead of balancing them by measured speed (for
+    /// tests: any split gives the same forces); empty to balance again.
+    void fixThreadShares(std::vector<double> shares) { balancer_.fixShares(std::move(shares)); }
+    /// The threads' current shares of the particles.
+    const std::vector<double>& threadShares() const { return balancer_.shares(); }
 
     /// Renumbers the particles in the order of their linked cell (particles close in space become
     /// close in memory, and each thread's index range a compact region), keeping every spring, and
@@ -153,6 +164,7 @@ private:
     std::vector<std::uint32_t> incomingPair_;
     std::vector<std::uint32_t> incomingRow_; ///< the row i of each incoming pair
     std::vector<std::int64_t> rangeStart_;   ///< first particle of each thread's range
+    ThreadRangeBalancer balancer_;           ///< sizes the ranges by the threads' speeds
     // Each wall candidate's share of the wall's total, for the sum in candidate order.
     struct WallContactBuffer {
         std::vector<std::uint8_t> touching;

@@ -30,6 +30,18 @@
 
 namespace janssen {
 
+namespace {
+
+double wallClockSeconds() {
+#if defined(_OPENMP)
+    return omp_get_wtime();
+#else
+    return 0.0;
+#endif
+}
+
+} // namespace
+
 void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
     // A transposed copy of the pair list: for each particle, the pairs in which it is the partner j,
     // in increasing order of i (a counting sort, filled row by row).
@@ -56,7 +68,6 @@ template <bool Friction>
 void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                                  const SpeciesHandler& species, const Vec3& gravity,
                                                  double timeStep, const ParticleRangeAction& afterForces) {
-    const auto n = static_cast<std::int64_t>(particles.size());
     pairForce_.resize(pairs_.size());
     pairTouching_.resize(pairs_.size());
     if constexpr (Friction) {
@@ -69,11 +80,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
     }
     const unsigned teams = threads_;
     scratch_.resize(teams);
-    std::vector<std::int64_t>& first = rangeStart_;
-    first.resize(teams + 1);
-    for (unsigned t = 0; t <= teams; ++t) {
-        first[t] = n * static_cast<std::int64_t>(t) / static_cast<std::int64_t>(teams);
-    }
+    rangeStart_ = balancer_.ranges(particles.size(), teams);
 #pragma omp parallel num_threads(teams)
     {
         flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
@@ -84,6 +91,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 #endif
         computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
     }
+    balancer_.endStep();
 }
 
 // The work of one thread, in its own function so that the compiler sees the arrays through local
@@ -109,6 +117,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     Vec3* const force = particles.force.data();
     Vec3* const torque = particles.torque.data();
     {
+        // The thread's busy time, without the waits at the barriers, for the balancer.
+        const double startTime = wallClockSeconds();
         const std::int64_t begin = rangeStart_[team];
         const std::int64_t end = rangeStart_[team + 1];
         PairContactBlock& block = scratch_[team].pairs;
@@ -131,7 +141,9 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             block.count = 0;
         };
         block.count = 0;
-        for (std::int64_t index = begin; index < end; ++index) {
+        // The last range has no later one, so no crossing pairs: it skips the scan.
+        const bool lastRange = end == static_cast<std::int64_t>(particles.size());
+        for (std::int64_t index = begin; index < end && !lastRange; ++index) {
             const auto i = static_cast<std::uint32_t>(index);
             // A row's partners are sorted, so its crossing pairs are its last ones: find where they
             // start from the end (most rows have none).
@@ -165,7 +177,9 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             }
         }
         storeCrossing();
+        double busySeconds = wallClockSeconds() - startTime;
 #pragma omp barrier
+        const double resumeTime = wallClockSeconds();
 
         // 2a. Gravity and the crossing contributions from lower ranges.
         for (std::int64_t row = begin; row < end; ++row) {
@@ -312,10 +326,12 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         if (afterForces) {
             afterForces(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
         }
+        busySeconds += wallClockSeconds() - resumeTime;
+        balancer_.record(team, busySeconds);
 #pragma omp barrier
 
-        // 3. Each wall's total, in candidate order.
-#pragma omp for schedule(static, 1)
+        // 3. Each wall's total, in candidate order (no barrier after it: the region's end is one).
+#pragma omp for schedule(static, 1) nowait
         for (std::int64_t wall = 0; wall < static_cast<std::int64_t>(walls.size()); ++wall) {
             const auto wi = static_cast<std::size_t>(wall);
             const WallContactBuffer& buffer = wallBuffers_[wi];

@@ -456,6 +456,13 @@ int main(int argc, char** argv) {
                     runs.front().variant.name.c_str(), *lowest, *highest, run.outputs, run.rebuilds,
                     settings.repeats * settings.steps, runStats.particleContacts, runStats.wallContacts,
                     run.bed->interactions().pairList().size());
+        if (settings.threads > 1) {
+            std::printf("%s: the threads' shares of the particles at the end:", run.variant.name.c_str());
+            for (double share : run.bed->interactions().threadShares()) {
+                std::printf(" %.3f", share);
+            }
+            std::printf("\n");
+        }
     }
     if (checksum == 12345.0) {
         std::printf("(checksum)\n");

@@ -113,3 +113,27 @@ TEST(ThreadIndependence, FrictionlessKernelsAreThreadIndependentToo) {
             << "wall " << w;
     }
 }
+
+TEST(ThreadIndependence, AnySplitOfTheParticlesAmongThreadsGivesTheSameBits) {
+    // The balancer moves the ranges' boundaries by the threads' measured speeds, so the result
+    // must not depend on where they are: fixed, lopsided splits (one of them leaving a thread no
+    // particles) and three threads give the serial trajectory bit for bit.
+    Pour serial(1), lopsided(2), empty(2), three(3);
+    lopsided.interactions().fixThreadShares({0.15, 0.85});
+    empty.interactions().fixThreadShares({0.0, 1.0});
+    three.interactions().fixThreadShares({0.6, 0.1, 0.3});
+    for (int step = 0; step < 3000; ++step) {
+        serial.timeStep();
+        lopsided.timeStep();
+        empty.timeStep();
+        three.timeStep();
+    }
+    EXPECT_GT(serial.contactStatistics().particleContacts, 100u);
+    for (Pour* parallel : {&lopsided, &empty, &three}) {
+        EXPECT_TRUE(sameBits(serial.particles().position, parallel->particles().position));
+        EXPECT_TRUE(sameBits(serial.particles().velocity, parallel->particles().velocity));
+        EXPECT_TRUE(sameBits(serial.particles().angularVelocity, parallel->particles().angularVelocity));
+        EXPECT_EQ(parallel->interactions().threadShares().size(), parallel->interactions().threadCount());
+    }
+    EXPECT_DOUBLE_EQ(lopsided.interactions().threadShares()[0], 0.15); // fixed: not rebalanced
+}

@@ -1,0 +1,89 @@
+#include "Interactions/ThreadRangeBalancer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace janssen {
+
+void ThreadRangeBalancer::reset(unsigned teams) {
+    shares_.assign(teams, 1.0 / teams);
+    seconds_.assign(teams, 0.0);
+    particleSteps_.assign(teams, 0.0);
+    steps_ = 0;
+}
+
+const std::vector<std::int64_t>& ThreadRangeBalancer::ranges(std::size_t particleCount, unsigned teams) {
+    teams = std::max(teams, 1U);
+    if (shares_.size() != teams) {
+        reset(teams);
+        fixed_ = false;
+    }
+    const auto n = static_cast<std::int64_t>(particleCount);
+    start_.resize(teams + 1);
+    start_[0] = 0;
+    double cumulative = 0.0;
+    for (unsigned t = 1; t < teams; ++t) {
+        cumulative += shares_[t - 1];
+        const auto boundary = static_cast<std::int64_t>(std::llround(cumulative * static_cast<double>(n)));
+        start_[t] = std::clamp(boundary, start_[t - 1], n);
+    }
+    start_[teams] = n;
+    return start_;
+}
+
+void ThreadRangeBalancer::record(unsigned team, double seconds) {
+    if (team < seconds_.size() && team + 1 < start_.size()) {
+        seconds_[team] += seconds;
+        particleSteps_[team] += static_cast<double>(start_[team + 1] - start_[team]);
+    }
+}
+
+void ThreadRangeBalancer::endStep() {
+    if (fixed_ || ++steps_ < window) {
+        return;
+    }
+    const std::size_t teams = shares_.size();
+    std::vector<double> speed(teams);
+    bool measured = true;
+    for (std::size_t t = 0; t < teams; ++t) {
+        measured = measured && seconds_[t] > 0.0 && particleSteps_[t] > 0.0;
+        speed[t] = measured ? particleSteps_[t] / seconds_[t] : 0.0;
+    }
+    if (measured) {
+        const double totalSpeed = std::accumulate(speed.begin(), speed.end(), 0.0);
+        // Halfway to the measured speeds: one noisy window cannot swing the split far. No thread
+        // drops below a tenth of an equal share, so that each keeps being measured.
+        const double floor = 0.1 / static_cast<double>(teams);
+        double sum = 0.0;
+        for (std::size_t t = 0; t < teams; ++t) {
+            shares_[t] = std::max(floor, 0.5 * (shares_[t] + speed[t] / totalSpeed));
+            sum += shares_[t];
+        }
+        for (double& share : shares_) {
+            share /= sum;
+        }
+    }
+    std::fill(seconds_.begin(), seconds_.end(), 0.0);
+    std::fill(particleSteps_.begin(), particleSteps_.end(), 0.0);
+    steps_ = 0;
+}
+
+void ThreadRangeBalancer::fixShares(std::vector<double> shares) {
+    if (shares.empty()) {
+        fixed_ = false;
+        reset(static_cast<unsigned>(std::max<std::size_t>(shares_.size(), 1)));
+        return;
+    }
+    const double sum = std::accumulate(shares.begin(), shares.end(), 0.0);
+    const bool valid = std::all_of(shares.begin(), shares.end(), [](double s) { return s >= 0.0; });
+    if (!valid || !(std::abs(sum - 1.0) < 1e-9)) {
+        throw std::invalid_argument("thread shares must be non-negative and sum to 1");
+    }
+    reset(static_cast<unsigned>(shares.size()));
+    shares_ = std::move(shares);
+    fixed_ = true;
+}
+
+} // namespace janssen

@@ -1,0 +1,55 @@
+#pragma once
+/// \file ThreadRangeBalancer.h
+/// How the parallel loops split the particles among threads: in contiguous index ranges sized in
+/// proportion to how fast each thread has worked. Equal ranges would make every step wait for the
+/// slowest thread, and on a shared machine the cores are not equally fast (on the 2-core test
+/// machine one core ran the benchmark at 1.4e7 particle-timesteps per second, the other at 2.1e7;
+/// Documentation/Performance.md). Each thread reports the seconds its range took; every `window`
+/// steps the shares move towards the measured speeds.
+///
+/// The split changes no result: the parallel loops give the serial loops' forces bit for bit for
+/// any ranges (ParallelForces.cpp), so the trajectory does not depend on the timings.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace janssen {
+
+class ThreadRangeBalancer {
+public:
+    /// Steps between updates of the shares.
+    static constexpr unsigned window = 64;
+
+    /// The ranges for `particleCount` particles on `teams` threads: thread t owns
+    /// [start[t], start[t + 1]), start[0] = 0 and start[teams] = particleCount. Equal shares at
+    /// first and whenever the thread count changes.
+    const std::vector<std::int64_t>& ranges(std::size_t particleCount, unsigned teams);
+
+    /// Thread `team` took `seconds` for its range of the last ranges() call.
+    void record(unsigned team, double seconds);
+
+    /// Ends a step: every `window` steps, moves the shares halfway towards each thread's measured
+    /// speed (particles per second), unless the shares are fixed.
+    void endStep();
+
+    /// Fixes the shares (fractions of the particles, one per thread, summing to 1) and stops
+    /// balancing; an empty vector returns to balancing from equal shares. For tests: any split
+    /// must give the same result.
+    void fixShares(std::vector<double> shares);
+
+    /// The current shares.
+    const std::vector<double>& shares() const { return shares_; }
+
+private:
+    void reset(unsigned teams);
+
+    std::vector<double> shares_;
+    std::vector<std::int64_t> start_;
+    std::vector<double> seconds_;       ///< busy time of each thread in this window
+    std::vector<double> particleSteps_; ///< particles times steps of each thread in this window
+    unsigned steps_ = 0;
+    bool fixed_ = false;
+};
+
+} // namespace janssen

@@ -1,0 +1,74 @@
+// The thread-range balancer: ranges cover the particles once, in order, and the shares move
+// towards the threads' measured speeds.
+
+#include "Interactions/ThreadRangeBalancer.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+using namespace janssen;
+
+namespace {
+
+/// Runs `windows` balancing windows in which thread t needs secondsPerParticle[t] per particle.
+void simulate(ThreadRangeBalancer& balancer, std::size_t particles,
+              const std::vector<double>& secondsPerParticle, unsigned windows) {
+    const auto teams = static_cast<unsigned>(secondsPerParticle.size());
+    for (unsigned step = 0; step < windows * ThreadRangeBalancer::window; ++step) {
+        const std::vector<std::int64_t> start = balancer.ranges(particles, teams);
+        for (unsigned t = 0; t < teams; ++t) {
+            balancer.record(t, secondsPerParticle[t] * static_cast<double>(start[t + 1] - start[t]));
+        }
+        balancer.endStep();
+    }
+}
+
+} // namespace
+
+TEST(ThreadRangeBalancer, RangesStartEqualAndCoverEveryParticleOnce) {
+    ThreadRangeBalancer balancer;
+    const std::vector<std::int64_t> start = balancer.ranges(1001, 3);
+    ASSERT_EQ(start.size(), 4u);
+    EXPECT_EQ(start.front(), 0);
+    EXPECT_EQ(start.back(), 1001);
+    for (std::size_t t = 0; t + 1 < start.size(); ++t) {
+        EXPECT_NEAR(static_cast<double>(start[t + 1] - start[t]), 1001.0 / 3.0, 1.0);
+    }
+    EXPECT_EQ(balancer.ranges(5, 1), (std::vector<std::int64_t>{0, 5}));
+}
+
+TEST(ThreadRangeBalancer, SharesMoveHalfwayToTheMeasuredSpeedsEachWindow) {
+    // Thread 0 is twice as slow: its fair share is 1/3. Halfway each window: 0.5, 0.4167, 0.375...
+    ThreadRangeBalancer balancer;
+    simulate(balancer, 3000, {2e-9, 1e-9}, 1);
+    EXPECT_NEAR(balancer.shares()[0], 0.5 * (0.5 + 1.0 / 3.0), 1e-3);
+    simulate(balancer, 3000, {2e-9, 1e-9}, 10);
+    EXPECT_NEAR(balancer.shares()[0], 1.0 / 3.0, 2e-3);
+    const std::vector<std::int64_t> start = balancer.ranges(3000, 2);
+    EXPECT_NEAR(static_cast<double>(start[1]), 1000.0, 5.0);
+    // Equal speeds bring it back to halves.
+    simulate(balancer, 3000, {1e-9, 1e-9}, 12);
+    EXPECT_NEAR(balancer.shares()[0], 0.5, 2e-3);
+}
+
+TEST(ThreadRangeBalancer, AThreadCountChangeStartsAgainFromEqualShares) {
+    ThreadRangeBalancer balancer;
+    simulate(balancer, 3000, {3e-9, 1e-9}, 4);
+    ASSERT_LT(balancer.shares()[0], 0.4);
+    balancer.ranges(3000, 3);
+    ASSERT_EQ(balancer.shares().size(), 3u);
+    EXPECT_DOUBLE_EQ(balancer.shares()[0], 1.0 / 3.0);
+}
+
+TEST(ThreadRangeBalancer, FixedSharesStayAndBadSharesAreRefused) {
+    ThreadRangeBalancer balancer;
+    balancer.fixShares({0.2, 0.8});
+    simulate(balancer, 1000, {1e-9, 5e-9}, 3);
+    EXPECT_DOUBLE_EQ(balancer.shares()[0], 0.2);
+    EXPECT_EQ(balancer.ranges(1000, 2)[1], 200);
+    EXPECT_THROW(balancer.fixShares({0.5, 0.6}), std::invalid_argument);
+    EXPECT_THROW(balancer.fixShares({-0.5, 1.5}), std::invalid_argument);
+    balancer.fixShares({});
+    EXPECT_DOUBLE_EQ(balancer.shares()[0], 0.5);
+}
