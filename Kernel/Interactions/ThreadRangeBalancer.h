@@ -16,6 +16,7 @@
 
 namespace janssen {
 
+/// Contiguous particle ranges for the threads, sized by their measured speeds (see the file comment).
 class ThreadRangeBalancer {
 public:
     /// Steps between updates of the shares.
