@@ -31,7 +31,7 @@ if(JANSSEN_BUILD_TESTS)
         set_tests_properties(restart-tools-write-an-example-restart-file PROPERTIES FIXTURES_SETUP restart-example)
         add_test(NAME restart-info-describes-a-restart-file COMMAND restart-info ${example_file})
         set_tests_properties(restart-info-describes-a-restart-file PROPERTIES FIXTURES_REQUIRED restart-example
-                             PASS_REGULAR_EXPRESSION "format version +1.*particles +50\n.*wall springs")
+                             PASS_REGULAR_EXPRESSION "format version +2.*particles +50\n.*particle ids +0 to 49\n.*wall springs")
         add_test(NAME restart-to-vtk-converts-a-restart-file
                  COMMAND restart-to-vtk ${example_file} ${example_directory}/vtk)
         set_tests_properties(restart-to-vtk-converts-a-restart-file PROPERTIES FIXTURES_REQUIRED restart-example)

@@ -51,6 +51,11 @@ void printRestartData(const RestartData& data, std::ostream& out) {
     out << "step            " << data.step << '\n';
     out << "time step       " << data.timeStep << " s\n";
     out << "particles       " << data.particles.size() << '\n';
+    if (!data.particles.empty()) {
+        const auto [lowest, highest] =
+            std::minmax_element(data.particles.id.begin(), data.particles.id.end());
+        out << "particle ids    " << *lowest << " to " << *highest << '\n';
+    }
     out << "total mass      " << data.particles.totalMass() << " kg\n";
     out << "bounding box    " << sphereExtentText(data.particles) << '\n';
     out << "walls           " << data.walls.size() << '\n';

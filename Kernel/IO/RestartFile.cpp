@@ -35,7 +35,8 @@ constexpr std::size_t checksumSize = 4;
 
 // Bytes one element takes in the payload, to check counts against the bytes left.
 constexpr std::size_t vec3Bytes = 3 * 8;
-constexpr std::size_t bytesPerParticle = 5 * vec3Bytes + 4 * 8 + 4;
+constexpr std::size_t bytesPerParticleVersion1 = 5 * vec3Bytes + 4 * 8 + 4;
+constexpr std::size_t bytesPerParticle = bytesPerParticleVersion1 + 8; // the id
 constexpr std::size_t bytesPerSpring = 4 + 4 + vec3Bytes;
 constexpr std::size_t minimumBytesPerWall = 8 + 5 * vec3Bytes + 8;
 
@@ -86,6 +87,9 @@ void encodeParticles(ByteWriter& out, const ParticleHandler& particles) {
     }
     for (const SpeciesIndex species : particles.species) {
         out.u32(species);
+    }
+    for (const ParticleId id : particles.id) {
+        out.u64(id);
     }
 }
 
@@ -158,8 +162,14 @@ std::vector<unsigned char> readWholeFile(const std::string& path) {
     return bytes;
 }
 
+/// A file's payload and format version.
+struct Payload {
+    std::span<const unsigned char> bytes;
+    std::uint32_t version;
+};
+
 /// Checks the frame (magic, version, size, checksum) and returns the payload inside it.
-std::span<const unsigned char> checkedPayload(const std::string& path, std::span<const unsigned char> file) {
+Payload checkedPayload(const std::string& path, std::span<const unsigned char> file) {
     const std::size_t signatureBytes = std::min(file.size(), magic.size());
     if (!std::equal(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(signatureBytes),
                     magic.begin())) {
@@ -171,9 +181,11 @@ std::span<const unsigned char> checkedPayload(const std::string& path, std::span
     }
     ByteReader header(file.subspan(versionOffset, headerSize - versionOffset));
     const std::uint32_t version = header.u32();
-    if (version != restartFormatVersion) {
+    if (version < oldestReadableRestartVersion || version > restartFormatVersion) {
         throw fileError(path, "was written by format version " + std::to_string(version) +
-                                  ", this build reads version " + std::to_string(restartFormatVersion));
+                                  ", this build reads versions " +
+                                  std::to_string(oldestReadableRestartVersion) + " to " +
+                                  std::to_string(restartFormatVersion));
     }
     const std::uint64_t payloadSize = header.u64();
     const std::size_t afterHeader = file.size() - headerSize;
@@ -194,11 +206,11 @@ std::span<const unsigned char> checkedPayload(const std::string& path, std::span
         throw fileError(path, "is corrupt: its checksum does not match its contents (stored CRC-32 " +
                                   hex(stored) + ", computed " + hex(computed) + ")");
     }
-    return file.subspan(headerSize, static_cast<std::size_t>(payloadSize));
+    return {file.subspan(headerSize, static_cast<std::size_t>(payloadSize)), version};
 }
 
-ParticleHandler decodeParticles(ByteReader& in) {
-    const std::size_t n = in.count(bytesPerParticle, "particle");
+ParticleHandler decodeParticles(ByteReader& in, std::uint32_t version) {
+    const std::size_t n = in.count(version >= 2 ? bytesPerParticle : bytesPerParticleVersion1, "particle");
     ParticleHandler particles;
     for (std::vector<Vec3>* array : {&particles.position, &particles.velocity, &particles.angularVelocity,
                                      &particles.force, &particles.torque}) {
@@ -217,6 +229,15 @@ ParticleHandler decodeParticles(ByteReader& in) {
     particles.species.resize(n);
     for (SpeciesIndex& species : particles.species) {
         species = in.u32();
+    }
+    std::vector<ParticleId> ids(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        ids[i] = version >= 2 ? in.u64() : i;
+    }
+    try {
+        particles.restoreIds(std::move(ids));
+    } catch (const std::invalid_argument& error) {
+        throw MalformedBytes(error.what());
     }
     return particles;
 }
@@ -257,7 +278,8 @@ void checkReferences(const RestartData& data) {
     for (const std::size_t size :
          {particles.position.size(), particles.velocity.size(), particles.angularVelocity.size(),
           particles.force.size(), particles.torque.size(), particles.mass.size(),
-          particles.inverseMass.size(), particles.inverseInertia.size(), particles.species.size()}) {
+          particles.inverseMass.size(), particles.inverseInertia.size(), particles.species.size(),
+          particles.id.size()}) {
         if (size != n) {
             throw MalformedBytes("the particle arrays differ in length");
         }
@@ -284,15 +306,15 @@ void checkReferences(const RestartData& data) {
     }
 }
 
-RestartData decodePayload(const std::string& path, std::span<const unsigned char> payload) {
+RestartData decodePayload(const std::string& path, const Payload& payload) {
     RestartData data;
     data.path = path;
-    data.formatVersion = restartFormatVersion;
-    ByteReader in(payload);
+    data.formatVersion = payload.version;
+    ByteReader in(payload.bytes);
     data.time = in.f64();
     data.step = in.u64();
     data.timeStep = in.f64();
-    data.particles = decodeParticles(in);
+    data.particles = decodeParticles(in, payload.version);
     data.walls = decodeWalls(in);
     data.pairSprings = decodeSprings(in);
     data.wallSprings = decodeSprings(in);
@@ -381,7 +403,7 @@ void writeRestartFile(const std::string& path, const DPMBase& simulation, const 
 
 RestartData readRestartFile(const std::string& path) {
     const std::vector<unsigned char> file = readWholeFile(path);
-    const std::span<const unsigned char> payload = checkedPayload(path, file);
+    const Payload payload = checkedPayload(path, file);
     try {
         return decodePayload(path, payload);
     } catch (const MalformedBytes& error) {

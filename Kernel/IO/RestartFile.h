@@ -42,7 +42,7 @@ struct WallState {
 /// Everything a restart file holds.
 struct RestartData {
     std::string path; ///< the file it was read from, for messages
-    /// The file's format version (restartFormatVersion when it was read by this build).
+    /// The file's format version.
     std::uint32_t formatVersion = 0;
     /// The simulation time [s].
     double time = 0.0;
@@ -61,8 +61,10 @@ struct RestartData {
     std::string config; ///< the resolved config the run was made with (INI text)
 };
 
-/// The format version this build writes and reads.
-constexpr std::uint32_t restartFormatVersion = 1;
+/// The format version this build writes. Version 2 added the particle ids.
+constexpr std::uint32_t restartFormatVersion = 2;
+/// The oldest version this build reads (version 1 files get ids 0 to N - 1 in index order).
+constexpr std::uint32_t oldestReadableRestartVersion = 1;
 
 /// Writes simulation's state to `path` atomically (to a temporary name, then renamed). Throws
 /// RestartError if the simulation is not initialised yet or the file cannot be written.

@@ -15,9 +15,9 @@ void writeParticleStateCsv(const std::string& path, const ParticleHandler& parti
     }
     out << std::setprecision(std::numeric_limits<double>::max_digits10);
     out << "# time " << time << " s, step " << step << "\n# reason: " << reason << "\n";
-    out << "index,species,radius,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz\n";
+    out << "index,id,species,radius,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz\n";
     for (std::size_t i = 0; i < particles.size(); ++i) {
-        out << i << ',' << particles.species[i] << ',' << particles.radius[i];
+        out << i << ',' << particles.id[i] << ',' << particles.species[i] << ',' << particles.radius[i];
         for (const auto* array :
              {&particles.position, &particles.velocity, &particles.angularVelocity, &particles.force}) {
             const Vec3& v = (*array)[i];

@@ -124,11 +124,17 @@ void writeParticlesVtu(const std::string& path, const ParticleHandler& particles
     radius->SetName("radius");
     vtkNew<vtkIntArray> species;
     species->SetName("species");
+    // The persistent id, as VTK's global ids: ParaView follows particles by it (Temporal Particles
+    // To Pathlines) whatever order a frame lists them in.
+    vtkNew<vtkIdTypeArray> id;
+    id->SetName("id");
     radius->SetNumberOfValues(count);
     species->SetNumberOfValues(count);
+    id->SetNumberOfValues(count);
     for (vtkIdType i = 0; i < count; ++i) {
         radius->SetValue(i, particles.radius[static_cast<std::size_t>(i)]);
         species->SetValue(i, static_cast<int>(particles.species[static_cast<std::size_t>(i)]));
+        id->SetValue(i, static_cast<vtkIdType>(particles.id[static_cast<std::size_t>(i)]));
     }
     vtkPointData* data = grid->GetPointData();
     data->AddArray(radius);
@@ -136,6 +142,7 @@ void writeParticlesVtu(const std::string& path, const ParticleHandler& particles
     data->AddArray(vectorArray("angular_velocity", particles.angularVelocity));
     data->AddArray(vectorArray("force", particles.force));
     data->AddArray(species);
+    data->SetGlobalIds(id);
     data->SetActiveScalars("radius");
     data->SetActiveVectors("velocity");
     write(path, grid, compress);

@@ -37,6 +37,7 @@ ParticleIndex ParticleHandler::add(const Vec3& p, double r, SpeciesIndex s, doub
     inverseMass.push_back(1.0 / m);
     inverseInertia.push_back(1.0 / inertia);
     species.push_back(s);
+    id.push_back(nextId_++);
     return static_cast<ParticleIndex>(radius.size() - 1);
 }
 
@@ -48,6 +49,8 @@ void ParticleHandler::clear() {
         array->clear();
     }
     species.clear();
+    id.clear();
+    nextId_ = 0;
 }
 
 void ParticleHandler::reserve(std::size_t n) {
@@ -58,6 +61,7 @@ void ParticleHandler::reserve(std::size_t n) {
         array->reserve(n);
     }
     species.reserve(n);
+    id.reserve(n);
 }
 
 namespace {
@@ -83,6 +87,23 @@ void ParticleHandler::permute(const std::vector<std::uint32_t>& newToOld) {
         reorder(*array, newToOld);
     }
     reorder(species, newToOld);
+    reorder(id, newToOld);
+}
+
+void ParticleHandler::restoreIds(std::vector<ParticleId> ids) {
+    if (ids.size() != size()) {
+        throw std::invalid_argument("restoreIds: " + std::to_string(ids.size()) + " ids for " +
+                                    std::to_string(size()) + " particles");
+    }
+    std::vector<ParticleId> sorted = ids;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+        throw std::invalid_argument("restoreIds: particle id " +
+                                    std::to_string(*std::adjacent_find(sorted.begin(), sorted.end())) +
+                                    " occurs twice");
+    }
+    id = std::move(ids);
+    nextId_ = sorted.empty() ? 0 : sorted.back() + 1;
 }
 
 double ParticleHandler::totalMass() const {

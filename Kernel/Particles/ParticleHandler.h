@@ -12,8 +12,13 @@
 
 namespace janssen {
 
-/// The index of a particle in its ParticleHandler (its position in every array).
+/// The index of a particle in its ParticleHandler (its position in every array). It changes when
+/// the particles are renumbered (permute, DPMBase::setSortInterval); the id does not.
 using ParticleIndex = std::uint32_t;
+
+/// A particle's persistent identity: given at add(), kept through renumbering and restart files,
+/// written to the output files, so that a particle can be followed through a run.
+using ParticleId = std::uint64_t;
 
 /// The particles as a struct of arrays (see the file comment).
 class ParticleHandler {
@@ -34,6 +39,12 @@ public:
 
     /// Reorders the particles: the particle now at index k is the one that was at newToOld[k].
     void permute(const std::vector<std::uint32_t>& newToOld);
+
+    /// The id the next add() gives: one more than the largest given or restored so far.
+    ParticleId nextId() const { return nextId_; }
+    /// Sets the ids (one per particle, all different; for restart files), and the next id to one
+    /// more than the largest. Throws std::invalid_argument if the count is wrong or an id repeats.
+    void restoreIds(std::vector<ParticleId> ids);
 
     /// The sum of the masses [kg].
     double totalMass() const;
@@ -73,6 +84,11 @@ public:
     std::vector<double> inverseInertia;
     /// Each particle's species.
     std::vector<SpeciesIndex> species;
+    /// Each particle's persistent id (see ParticleId).
+    std::vector<ParticleId> id;
+
+private:
+    ParticleId nextId_ = 0;
 };
 
 } // namespace janssen

@@ -107,6 +107,8 @@ void expectSameParticles(const ParticleHandler& a, const ParticleHandler& b) {
     EXPECT_TRUE(bitwiseEqual(a.inverseMass, b.inverseMass)) << "inverse masses";
     EXPECT_TRUE(bitwiseEqual(a.inverseInertia, b.inverseInertia)) << "inverse inertias";
     EXPECT_TRUE(bitwiseEqual(a.species, b.species)) << "species";
+    EXPECT_EQ(a.id, b.id) << "ids";
+    EXPECT_EQ(a.nextId(), b.nextId()) << "next id";
 }
 
 bool sameSprings(const std::vector<StoredSpring>& a, const std::vector<StoredSpring>& b) {
@@ -470,8 +472,68 @@ TEST_F(RestartFileTest, AnotherFormatVersionIsRefusedWithBothVersions) {
     writeBytes(path, bytes);
     const std::string message = refusalOf(path);
     EXPECT_NE(message.find(path), std::string::npos) << message;
-    EXPECT_NE(message.find("written by format version 7, this build reads version 1"), std::string::npos)
+    EXPECT_NE(message.find("written by format version 7, this build reads versions 1 to 2"),
+              std::string::npos)
         << message;
+}
+
+TEST_F(RestartFileTest, ParticleIdsSurviveRenumberingAndRestart) {
+    // Renumbering by cell moves the particles to new indices; each keeps its id, and a restart
+    // stores and gives back the ids with the particles.
+    DPMBase simulation;
+    addSpecies(simulation);
+    addWalls(simulation);
+    pour(simulation, 60);
+    simulation.setSortInterval(100);
+    simulation.initialize();
+    std::vector<double> radiusOfId(60);
+    for (std::size_t i = 0; i < 60; ++i) {
+        radiusOfId[simulation.particles().id[i]] = simulation.particles().radius[i];
+    }
+    run(simulation, 1000);
+    const ParticleHandler& particles = simulation.particles();
+    std::vector<ParticleId> inIndexOrder(60);
+    for (std::size_t i = 0; i < 60; ++i) {
+        inIndexOrder[i] = i;
+        EXPECT_EQ(particles.radius[i], radiusOfId[particles.id[i]]) << "particle " << i;
+    }
+    EXPECT_NE(particles.id, inIndexOrder) << "the particles should have been renumbered";
+    const std::string path = pathOf("renumbered.restart");
+    writeRestartFile(path, simulation, sceneConfig);
+    DPMBase resumed;
+    addSpecies(resumed);
+    addWalls(resumed);
+    applyRestart(readRestartFile(path), resumed);
+    EXPECT_EQ(resumed.particles().id, particles.id);
+    EXPECT_EQ(resumed.particles().nextId(), 60u);
+    const ParticleIndex added = resumed.particles().add(Vec3(0.01, 0.01, 0.2), 0.001, 0, 2500.0);
+    EXPECT_EQ(resumed.particles().id[added], 60u);
+}
+
+TEST_F(RestartFileTest, AVersion1FileReadsWithIdsInIndexOrder) {
+    // Version 1 had no ids: take a version-2 file, cut its id array out and mark it version 1.
+    const std::string path = writeSmallRestartFile();
+    std::vector<unsigned char> bytes = readBytes(path);
+    const RestartData written = readRestartFile(path);
+    const std::size_t n = written.particles.size();
+    ASSERT_GT(n, 1u);
+    const std::size_t idsOffset = headerBytes + 3 * 8 + 8 + n * (5 * 24 + 4 * 8 + 4);
+    bytes.erase(bytes.begin() + static_cast<std::ptrdiff_t>(idsOffset),
+                bytes.begin() + static_cast<std::ptrdiff_t>(idsOffset + 8 * n));
+    bytes[magicBytes] = 1;
+    const std::uint64_t payloadSize = bytes.size() - headerBytes - 4;
+    for (std::size_t b = 0; b < 8; ++b) {
+        bytes[magicBytes + 4 + b] = static_cast<unsigned char>(payloadSize >> (8 * b));
+    }
+    resealChecksum(bytes);
+    writeBytes(path, bytes);
+    const RestartData old = readRestartFile(path);
+    EXPECT_EQ(old.formatVersion, 1u);
+    EXPECT_TRUE(bitwiseEqual(old.particles.position, written.particles.position));
+    for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(old.particles.id[i], i);
+    }
+    EXPECT_EQ(old.particles.nextId(), n);
 }
 
 TEST_F(RestartFileTest, TruncatedFilesAreRefused) {

@@ -62,7 +62,8 @@ Vec3 polygonNormal(const std::vector<Vec3>& corners) {
 
 TEST(Vtk, ParticlesReadBackWithTheirPointsAndArrays) {
     const TemporaryDirectory directory;
-    const ParticleHandler particles = threeParticles();
+    ParticleHandler particles = threeParticles();
+    particles.permute({1, 2, 0}); // the ids no longer follow the index
     for (const bool compress : {false, true}) {
         const std::string path = directory / (compress ? "compressed.vtu" : "plain.vtu");
         writeParticlesVtu(path, particles, compress);
@@ -80,6 +81,8 @@ TEST(Vtk, ParticlesReadBackWithTheirPointsAndArrays) {
             EXPECT_EQ(Vec3(point[0], point[1], point[2]), particles.position[p]);
             EXPECT_EQ(data->GetArray("radius")->GetTuple1(i), particles.radius[p]);
             EXPECT_EQ(data->GetArray("species")->GetTuple1(i), static_cast<double>(particles.species[p]));
+            ASSERT_NE(data->GetGlobalIds(), nullptr);
+            EXPECT_EQ(data->GetGlobalIds()->GetTuple1(i), static_cast<double>(particles.id[p]));
             EXPECT_EQ(tupleOf(data->GetArray("velocity"), i), particles.velocity[p]);
             EXPECT_EQ(tupleOf(data->GetArray("angular_velocity"), i), particles.angularVelocity[p]);
             EXPECT_EQ(tupleOf(data->GetArray("force"), i), particles.force[p]);
