@@ -63,14 +63,22 @@ void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
     if (particles.empty()) {
         return;
     }
+    LinkedCellGrid grid;
+    grid.build(particles.position, 2.0 * particles.maxRadius() + std::max(skin_, 0.0) + 1e-12);
+    const std::vector<std::uint32_t> newToOld = grid.particlesByCell();
+    // A bed at rest keeps its order: then there is nothing to renumber and the lists stay valid.
+    bool unchanged = true;
+    for (std::size_t k = 0; k < newToOld.size() && unchanged; ++k) {
+        unchanged = newToOld[k] == k;
+    }
+    if (unchanged) {
+        return;
+    }
     std::vector<StoredSpring> pairs = pairSprings();
     std::vector<StoredSpring> wallContacts = wallSprings();
     pairs.insert(pairs.end(), pendingPairSprings_.begin(), pendingPairSprings_.end());
     wallContacts.insert(wallContacts.end(), pendingWallSprings_.begin(), pendingWallSprings_.end());
 
-    LinkedCellGrid grid;
-    grid.build(particles.position, 2.0 * particles.maxRadius() + std::max(skin_, 0.0) + 1e-12);
-    const std::vector<std::uint32_t> newToOld = grid.particlesByCell();
     std::vector<std::uint32_t> oldToNew(newToOld.size());
     for (std::size_t k = 0; k < newToOld.size(); ++k) {
         oldToNew[newToOld[k]] = static_cast<std::uint32_t>(k);
@@ -419,7 +427,10 @@ std::vector<StoredSpring> InteractionHandler::wallSprings() const {
 void InteractionHandler::restoreSprings(std::vector<StoredSpring> pairs, std::vector<StoredSpring> walls) {
     for (auto& spring : pairs) {
         if (spring.first > spring.second) {
+            // The spring is first's tangential displacement relative to second: turning the pair
+            // around turns it around too.
             std::swap(spring.first, spring.second);
+            spring.spring = -spring.spring;
         }
     }
     pendingPairSprings_ = std::move(pairs);

@@ -71,8 +71,9 @@ public:
     const std::vector<double>& threadShares() const { return balancer_.shares(); }
 
     /// Renumbers the particles in the order of their linked cell (particles close in space become
-    /// close in memory, and each thread's index range a compact region), keeping every spring, and
-    /// marks the lists stale. The order is a function of the positions alone.
+    /// close in memory, and each thread's index range a compact region), keeping every spring and
+    /// id, and marks the lists stale. Particles in one cell keep their relative order, so a bed
+    /// at rest is already sorted: then nothing changes and the lists stay valid.
     void sortParticlesByCell(ParticleHandler& particles);
 
     /// Marks the lists stale (particles were added, removed or moved by hand).
@@ -125,7 +126,8 @@ public:
     std::vector<StoredSpring> pairSprings() const;
     /// See pairSprings(): the wall springs, first the wall index, second the particle.
     std::vector<StoredSpring> wallSprings() const;
-    /// Springs to be put back at the next rebuild (which this call forces).
+    /// Springs to be put back at the next rebuild (which this call forces). A pair given with first >
+    /// second is turned around, its spring negated (a spring is first's displacement relative to second).
     void restoreSprings(std::vector<StoredSpring> pairs, std::vector<StoredSpring> walls);
 
     /// The Verlet pair list (for tests and tools).

@@ -137,3 +137,38 @@ TEST(ThreadIndependence, AnySplitOfTheParticlesAmongThreadsGivesTheSameBits) {
     }
     EXPECT_DOUBLE_EQ(lopsided.interactions().threadShares()[0], 0.15); // fixed: not rebalanced
 }
+
+TEST(ThreadIndependence, RenumberingIsAPermutationAndASortedBedStaysAsItIs) {
+    // Renumbering moves whole particles (ids, springs and all) and changes no force: the forces
+    // recomputed after it are those recomputed before it, particle by particle (matched by id). A
+    // second renumbering finds the particles already in cell order and leaves everything alone.
+    Pour pour(1);
+    for (int step = 0; step < 3000; ++step) {
+        pour.timeStep();
+    }
+    pour.refreshForces(); // dt = 0: the springs stay as they are
+    const ParticleHandler before = pour.particles();
+    pour.interactions().sortParticlesByCell(pour.particles());
+    pour.refreshForces();
+    const ParticleHandler& after = pour.particles();
+    ASSERT_EQ(after.size(), before.size());
+    std::size_t moved = 0;
+    double largestForceChange = 0.0;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+        const std::size_t old = after.id[i]; // ids were given in index order
+        ASSERT_EQ(before.id[old], after.id[i]);
+        moved += old != i ? 1 : 0;
+        EXPECT_EQ(after.position[i], before.position[old]);
+        largestForceChange = std::max(largestForceChange, (after.force[i] - before.force[old]).norm() /
+                                                              (before.mass[old] * 9.81));
+    }
+    EXPECT_GT(moved, after.size() / 2) << "a random pour should be far from cell order";
+    // The sums run in another order, so forces agree to rounding, not bit for bit.
+    EXPECT_LT(largestForceChange, 1e-9);
+    const std::size_t rebuilds = pour.interactions().rebuildCount();
+    const std::vector<ParticleId> sortedIds = after.id;
+    pour.interactions().sortParticlesByCell(pour.particles());
+    EXPECT_EQ(pour.particles().id, sortedIds);
+    EXPECT_NE(pour.interactions().positionsAtLastBuild(after.size()), nullptr) << "the lists stay valid";
+    EXPECT_EQ(pour.interactions().rebuildCount(), rebuilds);
+}
