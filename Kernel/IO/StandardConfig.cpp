@@ -28,10 +28,11 @@ void declareStandardKeys(ConfigSchema& schema) {
     schema.addInteger("parallel.threads", 1, "",
                       "OpenMP threads of the force loops; results are the same bit for bit for any count",
                       Range::closed(1, 256));
-    schema.addInteger("parallel.sort_interval", 0, "steps",
-                      "renumber the particles by linked cell every this many steps (0 = never); needed for "
-                      "more than one thread to pay (Documentation/Performance.md); changes the trajectory "
-                      "(the order of force sums), not the physics",
+    schema.addInteger("parallel.sort_interval", 1000, "steps",
+                      "renumber the particles by linked cell every this many steps (0 = never; LAMMPS's "
+                      "default is also 1000), for memory locality: 5-10 % faster on one thread, needed for "
+                      "more than one to pay (Documentation/Performance.md); particles keep their ids; "
+                      "changes the trajectory's bits (the order of force sums), not the physics",
                       Range::nonNegative());
 }
 

@@ -51,10 +51,10 @@ struct BenchmarkSettings {
     std::uint64_t seed = 1;
     std::string bedFile; ///< settled bed to reuse (written on the first run)
     unsigned threads = 1;
-    double wallVelocity = 0.0;      ///< > 0: the x = W wall moves out at this speed while timing
-    std::string lammpsData;         ///< write the settled bed as a LAMMPS data file and stop
-    std::uint64_t sortInterval = 0; ///< renumber the particles by cell every this many steps
-    std::string compare = "base";   ///< comma-separated variants, timed alternately
+    double wallVelocity = 0.0;         ///< > 0: the x = W wall moves out at this speed while timing
+    std::string lammpsData;            ///< write the settled bed as a LAMMPS data file and stop
+    std::uint64_t sortInterval = 1000; ///< renumber the particles by cell every this many steps
+    std::string compare = "base";      ///< comma-separated variants, timed alternately
     std::string scratch = "settled-bed-benchmark-scratch"; ///< folder for VTK frames
     bool micro = false;                                    ///< time the kick and wall-sum parts
     double frictionlessSettle = 0.5; ///< [s] the frictionless variant settles (once, then cached)
@@ -267,8 +267,9 @@ int main(int argc, char** argv) {
         "threads", po::value(&settings.threads)->default_value(settings.threads),
         "OpenMP threads")("wall-velocity", po::value(&settings.wallVelocity)->default_value(0.0),
                           "if > 0, the x = W wall moves outward at this speed [m/s] during the timed steps")(
-        "sort-interval", po::value(&settings.sortInterval)->default_value(0),
-        "renumber the particles by linked cell every this many steps (0 = never; also once before timing)")(
+        "sort-interval", po::value(&settings.sortInterval)->default_value(settings.sortInterval),
+        "renumber the particles by linked cell every this many steps (0 = never; also once before timing "
+        "and before --export-lammps; the drivers' default parallel.sort_interval is 1000 too)")(
         "export-lammps", po::value(&settings.lammpsData),
         "write the settled bed as a LAMMPS data file and exit")(
         "compare", po::value(&settings.compare)->default_value(settings.compare),
@@ -326,6 +327,9 @@ int main(int argc, char** argv) {
         writeRestartFile(settings.bedFile, bed, "");
     }
     if (!settings.lammpsData.empty()) {
+        if (settings.sortInterval > 0) {
+            bed.interactions().sortParticlesByCell(bed.particles()); // LAMMPS gets the same order
+        }
         writeLammpsData(settings.lammpsData, bed.particles(), settings.width);
         std::printf("wrote %s\n", settings.lammpsData.c_str());
         return 0;

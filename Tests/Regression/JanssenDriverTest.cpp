@@ -158,8 +158,11 @@ TEST(JanssenStaticBed, WritesCoarseGrainedProfilesWhenAsked) {
 
 TEST_F(JanssenDriver, LoadedBedSettlesAgainUnderStifferContactsWhenAsked) {
     // fill.resettle: the tc = 1e-3 s bed, loaded with tc = 3e-4 s, must come to rest again before
-    // the run goes on, and its overlaps shrink with the stiffness, as (tc'/tc)^2 = 0.09 for a bed
-    // whose contact forces carry the same weight: below 0.2 of the loaded bed's largest overlap.
+    // the run goes on, and its overlaps shrink with the stiffness, as (tc'/tc)^2 = 0.09 for the
+    // same forces. The forces need not stay the same: the re-settled bed can lock with the walls
+    // pulling it down (one fill of this bed carried 4.5 M g on the base afterwards, another 0.96).
+    // The largest overlap sits at the base, so it is compared per unit of base load: below 0.2
+    // of the loaded bed's (measured 0.09 and 0.16 for those two fills).
     const auto loaded = readCsv(directory_ / "StaticBed.csv").at("max_relative_overlap").back();
     StaticBedJanssen bed;
     const auto directory = freshDirectory("resettle");
@@ -167,7 +170,8 @@ TEST_F(JanssenDriver, LoadedBedSettlesAgainUnderStifferContactsWhenAsked) {
     ASSERT_TRUE(bed.settledTime().has_value());
     EXPECT_GE(*bed.settledTime(), 0.05); // at least fill.rest_time at rest
     const auto resettled = readCsv(directory / "StaticBed.csv").at("max_relative_overlap").back();
-    EXPECT_LT(resettled, 0.2 * loaded);
+    const double resettledBaseRatio = bed.baseForce() / bed.weight();
+    EXPECT_LT(resettled / resettledBaseRatio, 0.2 * loaded / settledBaseRatio_);
     EXPECT_TRUE(std::filesystem::exists(directory / "StaticBed_bed.restart"));
     EXPECT_LT(std::abs(bed.baseForce() + bed.sideWallVerticalForce() - bed.weight()) / bed.weight(), 0.01);
     // Without fill.resettle the loaded bed counts as settled after its first step, and is not

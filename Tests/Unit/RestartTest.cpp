@@ -219,11 +219,12 @@ constexpr std::size_t headerBytes = magicBytes + 4 + 8;
 namespace {
 /// Pours a bed, writes a restart after `stepsBefore` steps and runs on for `stepsAfter`; then
 /// resumes a fresh simulation from the file, runs the same steps, and compares everything bitwise.
-void expectBitwiseContinuation(const std::string& path, RightWall rightWall) {
+void expectBitwiseContinuation(const std::string& path, RightWall rightWall, std::uint64_t sortInterval = 0) {
     const std::size_t stepsBefore = 4000;
     const std::size_t stepsAfter = 2000;
 
     DPMBase original;
+    original.setSortInterval(sortInterval);
     addSpecies(original);
     addWalls(original, WallOrder::AsWritten, rightWall);
     pour(original, 300);
@@ -247,6 +248,7 @@ void expectBitwiseContinuation(const std::string& path, RightWall rightWall) {
                                     std::to_string(original.interactions().rebuildCount() - rebuildsBefore));
 
     DPMBase resumed;
+    resumed.setSortInterval(sortInterval);
     addSpecies(resumed);
     addWalls(resumed, WallOrder::AsWritten, rightWall); // a particle sums its wall forces in wall order
     applyRestart(readRestartFile(path), resumed);
@@ -280,6 +282,12 @@ void expectBitwiseContinuation(const std::string& path, RightWall rightWall) {
 
 TEST_F(RestartFileTest, ContinuingFromARestartIsBitwiseTheSameRun) {
     expectBitwiseContinuation(pathOf("bed.restart"), RightWall::ConstantVelocity);
+}
+
+TEST_F(RestartFileTest, ContinuingARenumberedRunIsBitwiseTheSameRun) {
+    // Renumbered every 700 steps: the file holds the particles in their current order, with ids,
+    // and the springs under the current indices; the resumed run renumbers at the same steps.
+    expectBitwiseContinuation(pathOf("renumbered-run.restart"), RightWall::ConstantVelocity, 700);
 }
 
 TEST_F(RestartFileTest, ContinuingWithAFreeWallIsBitwiseTheSameRun) {
