@@ -165,8 +165,7 @@ private:
     std::vector<std::uint32_t> incomingStart_;
     std::vector<std::uint32_t> incomingPair_;
     std::vector<std::uint32_t> incomingRow_; ///< the row i of each incoming pair
-    std::vector<std::int64_t> rangeStart_;   ///< first particle of each thread's range
-    ThreadRangeBalancer balancer_;           ///< sizes the ranges by the threads' speeds
+    ThreadRangeBalancer balancer_;           ///< the threads' particle ranges, sized by their speeds
     // Each wall candidate's share of the wall's total, for the sum in candidate order.
     struct WallContactBuffer {
         std::vector<std::uint8_t> touching;

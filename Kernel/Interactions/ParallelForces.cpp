@@ -80,7 +80,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
     }
     const unsigned teams = threads_;
     scratch_.resize(teams);
-    rangeStart_ = balancer_.ranges(particles.size(), teams);
+    balancer_.ranges(particles.size(), teams); // this step's ranges, read by each thread below
 #pragma omp parallel num_threads(teams)
     {
         flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
@@ -119,8 +119,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     {
         // The thread's busy time, without the waits at the barriers, for the balancer.
         const double startTime = wallClockSeconds();
-        const std::int64_t begin = rangeStart_[team];
-        const std::int64_t end = rangeStart_[team + 1];
+        const std::int64_t begin = balancer_.currentRanges()[team];
+        const std::int64_t end = balancer_.currentRanges()[team + 1];
         PairContactBlock& block = scratch_[team].pairs;
 
         // 1. The crossing pairs of this range's rows, into the per-pair buffers.

@@ -27,6 +27,9 @@ public:
     /// first and whenever the thread count changes.
     const std::vector<std::int64_t>& ranges(std::size_t particleCount, unsigned teams);
 
+    /// The ranges of the last ranges() call.
+    const std::vector<std::int64_t>& currentRanges() const { return start_; }
+
     /// Thread `team` took `seconds` for its range of the last ranges() call.
     void record(unsigned team, double seconds);
 
@@ -36,7 +39,8 @@ public:
 
     /// Fixes the shares (fractions of the particles, one per thread, summing to 1) and stops
     /// balancing; an empty vector returns to balancing from equal shares. For tests: any split
-    /// must give the same result.
+    /// must give the same result. Shares for another number of threads than ranges() is next
+    /// called with are dropped there (equal shares, balancing again).
     void fixShares(std::vector<double> shares);
 
     /// The current shares.
