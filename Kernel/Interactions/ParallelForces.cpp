@@ -117,8 +117,6 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     Vec3* const force = particles.force.data();
     Vec3* const torque = particles.torque.data();
     {
-        // The thread's busy time, without the waits at the barriers, for the balancer.
-        const double startTime = wallClockSeconds();
         const std::int64_t begin = balancer_.currentRanges()[team];
         const std::int64_t end = balancer_.currentRanges()[team + 1];
         PairContactBlock& block = scratch_[team].pairs;
@@ -177,9 +175,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             }
         }
         storeCrossing();
-        double busySeconds = wallClockSeconds() - startTime;
 #pragma omp barrier
-        const double resumeTime = wallClockSeconds();
+        // The balancer times the work between the two barriers: every thread waits for the slowest
+        // there. (Phase 1 lies before the first barrier, which all threads wait for anyway.)
+        const double phaseTwoStart = wallClockSeconds();
 
         // 2a. Gravity and the crossing contributions from lower ranges.
         for (std::int64_t row = begin; row < end; ++row) {
@@ -326,8 +325,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         if (afterForces) {
             afterForces(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
         }
-        busySeconds += wallClockSeconds() - resumeTime;
-        balancer_.record(team, busySeconds);
+        balancer_.record(team, wallClockSeconds() - phaseTwoStart);
 #pragma omp barrier
 
         // 3. Each wall's total, in candidate order (no barrier after it: the region's end is one).

@@ -57,6 +57,7 @@ struct BenchmarkSettings {
     std::string compare = "base";      ///< comma-separated variants, timed alternately
     std::string scratch = "settled-bed-benchmark-scratch"; ///< folder for VTK frames
     bool micro = false;                                    ///< time the kick and wall-sum parts
+    bool equalShares = false;                              ///< threads get equal ranges, no balancing
     double frictionlessSettle = 0.5; ///< [s] the frictionless variant settles (once, then cached)
 };
 
@@ -276,6 +277,8 @@ int main(int argc, char** argv) {
         "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps)")(
         "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
         "folder for the vtk<N> variants' frames")(
+        "equal-shares", po::bool_switch(&settings.equalShares),
+        "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
         "also time the rotational kicks and the per-wall sums alone")(
         "frictionless-settle",
@@ -374,6 +377,10 @@ int main(int argc, char** argv) {
         run.bed = std::make_unique<PaperBed>(settings, variant.friction);
         PaperBed& copy = *run.bed;
         copy.interactions().setThreadCount(settings.threads);
+        if (settings.equalShares) {
+            copy.interactions().fixThreadShares(
+                std::vector<double>(settings.threads, 1.0 / settings.threads));
+        }
         copy.setupInitialConditions();
         applyRestart(restart, copy);
         if (settings.sortInterval > 0) {
