@@ -11,6 +11,7 @@ void ThreadRangeBalancer::reset(unsigned teams) {
     shares_.assign(teams, 1.0 / teams);
     seconds_.assign(teams, 0.0);
     particleSteps_.assign(teams, 0.0);
+    speed_.assign(teams, 0.0);
     steps_ = 0;
 }
 
@@ -45,20 +46,19 @@ void ThreadRangeBalancer::endStep() {
         return;
     }
     const std::size_t teams = shares_.size();
-    std::vector<double> speed(teams);
     bool measured = true;
     for (std::size_t t = 0; t < teams; ++t) {
         measured = measured && seconds_[t] > 0.0 && particleSteps_[t] > 0.0;
-        speed[t] = measured ? particleSteps_[t] / seconds_[t] : 0.0;
+        speed_[t] = measured ? particleSteps_[t] / seconds_[t] : 0.0;
     }
     if (measured) {
-        const double totalSpeed = std::accumulate(speed.begin(), speed.end(), 0.0);
+        const double totalSpeed = std::accumulate(speed_.begin(), speed_.end(), 0.0);
         // Halfway to the measured speeds: one noisy window cannot swing the split far. No thread
         // drops below a tenth of an equal share, so that each keeps being measured.
         const double floor = 0.1 / static_cast<double>(teams);
         double sum = 0.0;
         for (std::size_t t = 0; t < teams; ++t) {
-            shares_[t] = std::max(floor, 0.5 * (shares_[t] + speed[t] / totalSpeed));
+            shares_[t] = std::max(floor, 0.5 * (shares_[t] + speed_[t] / totalSpeed));
             sum += shares_[t];
         }
         for (double& share : shares_) {

@@ -53,6 +53,7 @@ private:
     std::vector<std::int64_t> start_;
     std::vector<double> seconds_;       ///< busy time of each thread in this window
     std::vector<double> particleSteps_; ///< particles times steps of each thread in this window
+    std::vector<double> speed_;         ///< particles per second of each thread (no allocation per window)
     unsigned steps_ = 0;
     bool fixed_ = false;
 };
