@@ -12,6 +12,7 @@
 /// analysis visitor (InteractionHandler::forEachContact). The serial and the parallel force loops
 /// (InteractionHandler.cpp, ParallelForces.cpp) both use the blocks.
 
+#include "Interactions/WallBlockSums.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/InfiniteWall.h"
@@ -281,11 +282,11 @@ template <bool Friction>
     b.law.laws[k] = &species.pairLaw(particles.species[i], wall.species());
 }
 
-/// Adds an evaluated wall block to its particles in block order, subtracts its forces and torques
-/// from the wall's running totals, stores the springs back, and empties it.
+/// Adds an evaluated wall block to its particles in block order, hands the wall's shares to the
+/// wall's block sums (WallBlockSums.h), stores the springs back, and empties it.
 template <bool Friction>
 [[gnu::always_inline]] inline void addWallBlock(WallContactBlock& b, ParticleHandler& particles,
-                                                Vec3* springs, Vec3& wallForce, Vec3& wallTorque) {
+                                                Vec3* springs, WallBlockAccumulator& wallSums) {
     for (std::size_t k = 0; k < b.count; ++k) {
         const std::uint32_t i = b.particle[k];
         const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
@@ -294,8 +295,7 @@ template <bool Friction>
             particles.torque[i] += Vec3(b.torqueX[k], b.torqueY[k], b.torqueZ[k]);
             springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
         }
-        wallForce -= f;
-        wallTorque -= Vec3(b.wallTorqueX[k], b.wallTorqueY[k], b.wallTorqueZ[k]);
+        wallSums.subtract(i, f, Vec3(b.wallTorqueX[k], b.wallTorqueY[k], b.wallTorqueZ[k]));
     }
     b.count = 0;
 }

@@ -46,15 +46,15 @@ void evaluatePairs(PairContactBlock& block, ParticleHandler& particles, double t
     addPairBlock<Friction>(block, particles, springs);
 }
 
-/// The same for a block of wall contacts, adding to the wall's running totals.
+/// The same for a block of wall contacts, handing the wall's shares to its block sums.
 template <bool Friction>
 void evaluateWallContacts(WallContactBlock& block, ParticleHandler& particles, const InfiniteWall& wall,
-                          Vec3* springs, Vec3& wallForce, Vec3& wallTorque, double timeStep) {
+                          Vec3* springs, WallBlockAccumulator& wallSums, double timeStep) {
     if (block.count == 0) {
         return;
     }
     evaluateWallBlock(block, wall, Friction, timeStep);
-    addWallBlock<Friction>(block, particles, springs, wallForce, wallTorque);
+    addWallBlock<Friction>(block, particles, springs, wallSums);
 }
 
 } // namespace
@@ -294,11 +294,13 @@ template <bool Friction>
 void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandler& walls,
                                            const SpeciesHandler& species, double timeStep) {
     WallContactBlock& block = scratch_.front().walls;
+    wallSums_.resize(walls.size());
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
         InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];
-        Vec3 wallForce = Vec3::Zero();
-        Vec3 wallTorque = Vec3::Zero();
+        WallBlockSums& sums = wallSums_[wi];
+        sums.resize(particles.size());
+        WallBlockAccumulator wallSums(sums, 0, static_cast<std::uint32_t>(particles.size()));
         block.count = 0;
         for (std::size_t k = 0; k < list.particle.size(); ++k) {
             const std::uint32_t i = list.particle[k];
@@ -312,13 +314,13 @@ void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandl
             appendWallContact<Friction>(block, particles, species, wall, i, static_cast<std::uint32_t>(k),
                                         overlap, list.spring[k]);
             if (block.full()) {
-                evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallForce,
-                                               wallTorque, timeStep);
+                evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallSums,
+                                               timeStep);
             }
         }
-        evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallForce, wallTorque,
-                                       timeStep);
-        wall.addForce(wallForce, wallTorque);
+        evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallSums, timeStep);
+        wallSums.finish();
+        wall.addForce(sums.totalForce(), sums.totalTorque());
     }
 }
 

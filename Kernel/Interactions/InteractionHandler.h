@@ -9,6 +9,7 @@
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
 #include "Interactions/ThreadRangeBalancer.h"
+#include "Interactions/WallBlockSums.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/WallHandler.h"
@@ -166,18 +167,7 @@ private:
     std::vector<std::uint32_t> incomingPair_;
     std::vector<std::uint32_t> incomingRow_; ///< the row i of each incoming pair
     ThreadRangeBalancer balancer_;           ///< the threads' particle ranges, sized by their speeds
-    // Each wall candidate's share of the wall's total, for the sum in candidate order.
-    struct WallContactBuffer {
-        std::vector<std::uint8_t> touching;
-        std::vector<Vec3> force;        // on the particle (the wall feels minus it)
-        std::vector<Vec3> torqueOnWall; // (contact point - wall origin) x force
-        void resize(std::size_t n) {
-            touching.resize(n);
-            force.resize(n);
-            torqueOnWall.resize(n);
-        }
-    };
-    std::vector<WallContactBuffer> wallBuffers_;
+    std::vector<WallBlockSums> wallSums_;    ///< each wall's per-block sums (WallBlockSums.h)
 
     // Each thread's scratch blocks of the force loops (ContactBlocks.h), on the heap (about 40 KiB),
     // so that the handler stays copyable. The padding keeps one thread's blocks off the cache lines

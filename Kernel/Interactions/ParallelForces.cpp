@@ -2,7 +2,8 @@
 //
 // In the serial loops a particle's force is m g, then its contacts as the partner j of
 // lower-numbered particles (in increasing order of those), then its own row (increasing j), then
-// its walls (in wall order); each wall's total is summed over its candidate list in order.
+// its walls (in wall order); each wall's total is summed per block of particles in candidate
+// order, then over the blocks in order (WallBlockSums.h).
 // Floating-point addition is not associative, so keeping exactly these orders is what makes the
 // result independent of the thread count.
 //
@@ -14,9 +15,9 @@
 //     crossing contributions of lower ranges (their rows precede the whole range), then its rows,
 //     whose crossing pairs come from the buffers and whose other pairs are evaluated here, in
 //     blocks (ContactBlocks.h), then its particles' wall contacts, wall by wall; their forces are
-//     then final, and it hands its range to computeForces' afterForces (the second half kick);
-//  3. (after a barrier) each wall's total is summed from the wall contacts' buffers in candidate
-//     order, the walls shared among the threads.
+//     then final, and it hands its range to computeForces' afterForces (the second half kick).
+//     Its range starts at a multiple of the wall sums' block, so it sums whole blocks;
+//  3. (after the parallel region) each wall's total is summed from the block sums.
 
 #include "Interactions/ContactBlocks.h"
 #include "Interactions/InteractionHandler.h"
@@ -74,9 +75,9 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
         pairTorqueOnFirst_.resize(pairs_.size());
         pairTorqueOnSecond_.resize(pairs_.size());
     }
-    wallBuffers_.resize(walls.size());
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-        wallBuffers_[w].resize(wallLists_[w].particle.size());
+    wallSums_.resize(walls.size());
+    for (WallBlockSums& sums : wallSums_) {
+        sums.resize(particles.size());
     }
     const unsigned teams = threads_;
     scratch_.resize(teams);
@@ -90,6 +91,11 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
         const unsigned team = 0;
 #endif
         computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
+    }
+    // 3. Each wall's total from its block sums (WallBlockSums.h).
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        walls[w].resetForce();
+        walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
     }
     balancer_.endStep();
 }
@@ -266,47 +272,21 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         }
         addBlock();
 
-        // 2c. This range's wall contacts, wall by wall; each wall's shares go to its buffers.
+        // 2c. This range's wall contacts, wall by wall; the wall's shares go to its block sums.
         WallContactBlock& wallBlock = scratch_[team].walls;
         for (std::size_t wi = 0; wi < walls.size(); ++wi) {
             const InfiniteWall& wall = walls[wi];
             WallCandidateList& list = wallLists_[wi];
-            WallContactBuffer& buffer = wallBuffers_[wi];
+            WallBlockAccumulator wallSums(wallSums_[wi], static_cast<std::uint32_t>(begin),
+                                          static_cast<std::uint32_t>(end));
             const auto lo =
                 static_cast<std::size_t>(std::lower_bound(list.particle.begin(), list.particle.end(),
                                                           static_cast<std::uint32_t>(begin)) -
                                          list.particle.begin());
-            const auto hi =
-                static_cast<std::size_t>(std::lower_bound(list.particle.begin(), list.particle.end(),
-                                                          static_cast<std::uint32_t>(end)) -
-                                         list.particle.begin());
-            auto addWallBlock = [&]() {
-                if (wallBlock.count == 0) {
-                    return;
-                }
-                evaluateWallBlock(wallBlock, wall, Friction, timeStep);
-                for (std::size_t k = 0; k < wallBlock.count; ++k) {
-                    const std::uint32_t i = wallBlock.particle[k];
-                    const std::uint32_t c = wallBlock.entry[k];
-                    const Vec3 f(wallBlock.forceX[k], wallBlock.forceY[k], wallBlock.forceZ[k]);
-                    particles.force[i] += f;
-                    if constexpr (Friction) {
-                        particles.torque[i] +=
-                            Vec3(wallBlock.torqueX[k], wallBlock.torqueY[k], wallBlock.torqueZ[k]);
-                        list.spring[c] =
-                            Vec3(wallBlock.springX[k], wallBlock.springY[k], wallBlock.springZ[k]);
-                    }
-                    buffer.force[c] = f;
-                    buffer.torqueOnWall[c] =
-                        Vec3(wallBlock.wallTorqueX[k], wallBlock.wallTorqueY[k], wallBlock.wallTorqueZ[k]);
-                }
-                wallBlock.count = 0;
-            };
             wallBlock.count = 0;
-            for (std::size_t k = lo; k < hi; ++k) {
+            for (std::size_t k = lo; k < list.particle.size() && list.particle[k] < end; ++k) {
                 const std::uint32_t i = list.particle[k];
                 const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
-                buffer.touching[k] = overlap > 0.0 ? 1 : 0;
                 if (overlap <= 0.0) {
                     if constexpr (Friction) {
                         list.spring[k].setZero();
@@ -316,34 +296,21 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 appendWallContact<Friction>(wallBlock, particles, species, wall, i,
                                             static_cast<std::uint32_t>(k), overlap, list.spring[k]);
                 if (wallBlock.full()) {
-                    addWallBlock();
+                    evaluateWallBlock(wallBlock, wall, Friction, timeStep);
+                    addWallBlock<Friction>(wallBlock, particles, list.spring.data(), wallSums);
                 }
             }
-            addWallBlock();
+            if (wallBlock.count > 0) {
+                evaluateWallBlock(wallBlock, wall, Friction, timeStep);
+                addWallBlock<Friction>(wallBlock, particles, list.spring.data(), wallSums);
+            }
+            wallSums.finish();
         }
         // This range's forces are final: no other thread adds to them any more.
         if (afterForces) {
             afterForces(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
         }
         balancer_.record(team, wallClockSeconds() - phaseTwoStart);
-#pragma omp barrier
-
-        // 3. Each wall's total, in candidate order (no barrier after it: the region's end is one).
-#pragma omp for schedule(static, 1) nowait
-        for (std::int64_t wall = 0; wall < static_cast<std::int64_t>(walls.size()); ++wall) {
-            const auto wi = static_cast<std::size_t>(wall);
-            const WallContactBuffer& buffer = wallBuffers_[wi];
-            Vec3 wallForce = Vec3::Zero();
-            Vec3 wallTorque = Vec3::Zero();
-            for (std::size_t k = 0; k < buffer.touching.size(); ++k) {
-                if (buffer.touching[k]) {
-                    wallForce -= buffer.force[k];
-                    wallTorque -= buffer.torqueOnWall[k];
-                }
-            }
-            walls[wi].resetForce();
-            walls[wi].addForce(wallForce, wallTorque);
-        }
     }
 }
 

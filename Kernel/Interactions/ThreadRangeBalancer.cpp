@@ -27,7 +27,9 @@ const std::vector<std::int64_t>& ThreadRangeBalancer::ranges(std::size_t particl
     double cumulative = 0.0;
     for (unsigned t = 1; t < teams; ++t) {
         cumulative += shares_[t - 1];
-        const auto boundary = static_cast<std::int64_t>(std::llround(cumulative * static_cast<double>(n)));
+        const auto boundary =
+            alignment * static_cast<std::int64_t>(std::llround(cumulative * static_cast<double>(n) /
+                                                               static_cast<double>(alignment)));
         start_[t] = std::clamp(boundary, start_[t - 1], n);
     }
     start_[teams] = n;

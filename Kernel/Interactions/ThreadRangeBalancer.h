@@ -8,7 +8,10 @@
 /// steps the shares move towards the measured speeds.
 ///
 /// The split changes no result: the parallel loops give the serial loops' forces bit for bit for
-/// any ranges (ParallelForces.cpp), so the trajectory does not depend on the timings.
+/// any ranges whose starts are multiples of `alignment` (ParallelForces.cpp, WallBlockSums.h), so
+/// the trajectory does not depend on the timings.
+
+#include "Interactions/WallBlockSums.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -21,10 +24,14 @@ class ThreadRangeBalancer {
 public:
     /// Steps between updates of the shares.
     static constexpr unsigned window = 64;
+    /// Every range but the last starts at a multiple of this many particles, so that each block
+    /// of the wall sums (WallBlockSums.h) lies in one range.
+    static constexpr std::int64_t alignment = wallSumBlock;
 
     /// The ranges for `particleCount` particles on `teams` threads: thread t owns
-    /// [start[t], start[t + 1]), start[0] = 0 and start[teams] = particleCount. Equal shares at
-    /// first and whenever the thread count changes.
+    /// [start[t], start[t + 1]), start[0] = 0 and start[teams] = particleCount, the other starts
+    /// the multiples of `alignment` nearest to the shares. Equal shares at first and whenever the
+    /// thread count changes.
     const std::vector<std::int64_t>& ranges(std::size_t particleCount, unsigned teams);
 
     /// The ranges of the last ranges() call.

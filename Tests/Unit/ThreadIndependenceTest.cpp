@@ -117,11 +117,14 @@ TEST(ThreadIndependence, FrictionlessKernelsAreThreadIndependentToo) {
 TEST(ThreadIndependence, AnySplitOfTheParticlesAmongThreadsGivesTheSameBits) {
     // The balancer moves the ranges' boundaries by the threads' measured speeds, so the result
     // must not depend on where they are: fixed, lopsided splits (one of them leaving a thread no
-    // particles) and three threads give the serial trajectory bit for bit.
+    // particles) and three threads give the serial trajectory bit for bit. (Range starts are
+    // rounded to multiples of 64 particles: 400 grains split as 64 / 336 and 192 / 64 / 144.)
     Pour serial(1), lopsided(2), empty(2), three(3);
     lopsided.interactions().fixThreadShares({0.15, 0.85});
     empty.interactions().fixThreadShares({0.0, 1.0});
-    three.interactions().fixThreadShares({0.6, 0.1, 0.3});
+    three.interactions().fixThreadShares({0.5, 0.2, 0.3});
+    EXPECT_EQ(three.interactions().threadRanges(400), (std::vector<std::int64_t>{0, 192, 256, 400}));
+    EXPECT_EQ(lopsided.interactions().threadRanges(400), (std::vector<std::int64_t>{0, 64, 400}));
     for (int step = 0; step < 3000; ++step) {
         serial.timeStep();
         lopsided.timeStep();

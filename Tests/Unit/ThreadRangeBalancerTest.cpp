@@ -32,8 +32,12 @@ TEST(ThreadRangeBalancer, RangesStartEqualAndCoverEveryParticleOnce) {
     ASSERT_EQ(start.size(), 4u);
     EXPECT_EQ(start.front(), 0);
     EXPECT_EQ(start.back(), 1001);
-    for (std::size_t t = 0; t + 1 < start.size(); ++t) {
-        EXPECT_NEAR(static_cast<double>(start[t + 1] - start[t]), 1001.0 / 3.0, 1.0);
+    // The inner starts are the multiples of the alignment nearest to equal thirds.
+    constexpr auto alignment = ThreadRangeBalancer::alignment;
+    for (std::size_t t = 1; t + 1 < start.size(); ++t) {
+        EXPECT_EQ(start[t] % alignment, 0) << "start " << t;
+        EXPECT_NEAR(static_cast<double>(start[t]), 1001.0 * static_cast<double>(t) / 3.0, 0.5 * alignment);
+        EXPECT_LT(start[t - 1], start[t]);
     }
     EXPECT_EQ(balancer.ranges(5, 1), (std::vector<std::int64_t>{0, 5}));
 }
@@ -46,7 +50,7 @@ TEST(ThreadRangeBalancer, SharesMoveHalfwayToTheMeasuredSpeedsEachWindow) {
     simulate(balancer, 3000, {2e-9, 1e-9}, 10);
     EXPECT_NEAR(balancer.shares()[0], 1.0 / 3.0, 2e-3);
     const std::vector<std::int64_t> start = balancer.ranges(3000, 2);
-    EXPECT_NEAR(static_cast<double>(start[1]), 1000.0, 5.0);
+    EXPECT_NEAR(static_cast<double>(start[1]), 1000.0, 0.5 * ThreadRangeBalancer::alignment);
     // Equal speeds bring it back to halves.
     simulate(balancer, 3000, {1e-9, 1e-9}, 12);
     EXPECT_NEAR(balancer.shares()[0], 0.5, 2e-3);
@@ -66,7 +70,7 @@ TEST(ThreadRangeBalancer, FixedSharesStayAndBadSharesAreRefused) {
     balancer.fixShares({0.2, 0.8});
     simulate(balancer, 1000, {1e-9, 5e-9}, 3);
     EXPECT_DOUBLE_EQ(balancer.shares()[0], 0.2);
-    EXPECT_EQ(balancer.ranges(1000, 2)[1], 200);
+    EXPECT_EQ(balancer.ranges(1000, 2)[1], 192); // 200 to the nearest multiple of 64
     EXPECT_THROW(balancer.fixShares({0.5, 0.6}), std::invalid_argument);
     EXPECT_THROW(balancer.fixShares({-0.5, 1.5}), std::invalid_argument);
     balancer.fixShares({});
