@@ -21,6 +21,9 @@ struct PairList {
     std::vector<std::uint32_t> partner;
     /// Each entry's tangential spring.
     std::vector<Vec3> spring;
+    /// The largest j - i of any entry: rows further than this below an index have no partner at
+    /// or beyond it (the parallel loop's crossing-pair scan starts there).
+    std::uint32_t longestReach = 0;
 
     /// The number of pairs in the list.
     std::size_t size() const { return partner.size(); }

@@ -176,6 +176,7 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
     pairs_.rowStart.assign(n + 1, 0);
     pairs_.partner.clear();
     pairs_.spring.clear();
+    pairs_.longestReach = 0;
     SpringMerger merger(carried);
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3& xi = particles.position[i];
@@ -191,6 +192,10 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
             }
         });
         std::sort(pairs_.partner.begin() + static_cast<std::ptrdiff_t>(rowBegin), pairs_.partner.end());
+        if (pairs_.partner.size() > rowBegin) {
+            pairs_.longestReach =
+                std::max(pairs_.longestReach, pairs_.partner.back() - static_cast<std::uint32_t>(i));
+        }
         for (std::size_t e = rowBegin; e < pairs_.partner.size(); ++e) {
             pairs_.spring.push_back(merger.take(static_cast<std::uint32_t>(i), pairs_.partner[e]));
         }

@@ -145,9 +145,11 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             block.count = 0;
         };
         block.count = 0;
-        // The last range has no later one, so no crossing pairs: it skips the scan.
+        // The last range has no later one, so no crossing pairs: it skips the scan. Rows further
+        // than the list's longest reach below the range's end have no crossing pairs either.
         const bool lastRange = end == static_cast<std::int64_t>(particles.size());
-        for (std::int64_t index = begin; index < end && !lastRange; ++index) {
+        const std::int64_t scanBegin = std::max(begin, end - static_cast<std::int64_t>(pairs_.longestReach));
+        for (std::int64_t index = scanBegin; index < end && !lastRange; ++index) {
             const auto i = static_cast<std::uint32_t>(index);
             // A row's partners are sorted, so its crossing pairs are its last ones: find where they
             // start from the end (most rows have none).
