@@ -215,30 +215,27 @@ void DPMBase::timeStep() {
     flushSubnormalsToZero();
     actionsBeforeTimeStep();
     const double half = 0.5 * timeStep_;
-    // The first half kick and the drift, the particles' parts fused into one loop that also
-    // measures how far they moved since the neighbour list was built.
-    const DisplacementCheck moved = kickAndDriftParticles(
-        particles_, half, timeStep_, rotation_, interactions_.threadRanges(particles_.size()),
-        interactions_.positionsAtLastBuild(particles_.size()));
+    // The walls' half kick and drift first: they do not depend on the particles' drift, and the
+    // skin check after it needs both.
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(half);
         walls_[w].drift(time_ + timeStep_, timeStep_);
     }
     time_ += timeStep_;
     ++step_;
-    if (moved.nonFinite) {
-        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
-    }
-    if (sortInterval_ > 0 && step_ % sortInterval_ == 0) {
-        interactions_.sortParticlesByCell(particles_);
-    }
-    interactions_.rebuildIfNeeded(particles_, walls_, moved.maxSquared);
-    // The second half kick: each thread kicks its particles as soon as their forces are final,
-    // inside the force loop's parallel region; then the walls (a free wall needs its total).
-    interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_,
-                                [this, half](std::size_t begin, std::size_t end) {
-                                    kickParticleRange(particles_, half, rotation_, begin, end);
-                                });
+    // The particles' first half kick and drift (measuring how far they moved since the neighbour
+    // list was built), a renumbering or list rebuild when due, the forces, and the second half
+    // kick, which each thread does as soon as its particles' forces are final: one parallel region.
+    // (The lambdas capture two words, which std::function holds without allocating.)
+    interactions_.moveAndComputeForces(
+        particles_, walls_, species_, gravity_, timeStep_, sortInterval_ > 0 && step_ % sortInterval_ == 0,
+        [this, half](std::size_t begin, std::size_t end) {
+            return kickAndDriftParticleRange(particles_, half, timeStep_, rotation_, begin, end,
+                                             interactions_.positionsAtLastBuild(particles_.size()));
+        },
+        [this, half](std::size_t begin, std::size_t end) {
+            kickParticleRange(particles_, half, rotation_, begin, end);
+        });
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(half);
     }

@@ -6,10 +6,6 @@
 #include <algorithm>
 #include <cstdint>
 
-#if defined(_OPENMP)
-#include <omp.h>
-#endif
-
 namespace janssen {
 
 namespace {
@@ -124,32 +120,14 @@ void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rot
     kickRange(FlatArrays(particles), halfTimeStep, rotation, begin, end);
 }
 
-DisplacementCheck kickAndDriftParticles(ParticleHandler& particles, double halfTimeStep, double timeStep,
-                                        bool rotation, const std::vector<std::int64_t>& rangeStart,
-                                        const Vec3* reference) {
-    const std::size_t n = particles.size();
-    if (n == 0) {
-        return {};
-    }
-    const FlatArrays arrays(particles, reference);
+DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double halfTimeStep, double timeStep,
+                                            bool rotation, std::size_t begin, std::size_t end,
+                                            const Vec3* reference) {
     double maxSquared = 0.0;
     double sumSquared = 0.0;
-    const int teams = rangeStart.size() > 2 ? static_cast<int>(rangeStart.size() - 1) : 1;
-#pragma omp parallel num_threads(teams) if (teams > 1) reduction(max : maxSquared) reduction(+ : sumSquared)
-    {
-        std::size_t begin = 0;
-        std::size_t end = n;
-#if defined(_OPENMP)
-        if (teams > 1) {
-            const auto team = static_cast<std::size_t>(omp_get_thread_num());
-            begin = static_cast<std::size_t>(rangeStart[team]);
-            end = static_cast<std::size_t>(rangeStart[team + 1]);
-        }
-#endif
-        flushSubnormalsToZero(); // per thread (Math/FloatingPoint.h)
-        if (begin < end) {
-            kickAndDriftRange(arrays, halfTimeStep, timeStep, rotation, begin, end, maxSquared, sumSquared);
-        }
+    if (begin < end) {
+        kickAndDriftRange(FlatArrays(particles, reference), halfTimeStep, timeStep, rotation, begin, end,
+                          maxSquared, sumSquared);
     }
     return {maxSquared, reference != nullptr && !(sumSquared < 1e300)};
 }

@@ -29,6 +29,12 @@ struct PairList {
     std::size_t size() const { return partner.size(); }
 };
 
+/// How far the particles have moved from a reference (the neighbour list's build positions).
+struct DisplacementCheck {
+    double maxSquared = 0.0; ///< the largest |x - x_reference|^2 [m^2]
+    bool nonFinite = false;  ///< some position is NaN or infinite
+};
+
 /// Particles near one wall, in increasing index order, each with its tangential spring.
 struct WallCandidateList {
     /// The particles near the wall.

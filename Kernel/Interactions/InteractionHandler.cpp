@@ -114,19 +114,28 @@ bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const
     return rebuildIfNeeded(particles, walls, maxDisplacementSquared);
 }
 
-bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls,
-                                         double maxDisplacementSquared) {
-    bool stale =
-        positionsAtLastBuild(particles.size()) == nullptr || wallOffsetAtBuild_.size() != walls.size();
-    if (!stale) {
-        const double halfSkin = 0.5 * skin_;
-        stale = maxDisplacementSquared > halfSkin * halfSkin;
-        const double maxDisplacement = std::sqrt(maxDisplacementSquared);
-        for (std::size_t w = 0; w < walls.size() && !stale; ++w) {
-            const double offset = walls[w].normal().dot(walls[w].origin());
-            stale = std::abs(offset - wallOffsetAtBuild_[w]) + maxDisplacement > skin_;
+bool InteractionHandler::listsStale(const ParticleHandler& particles, const WallHandler& walls,
+                                    double maxDisplacementSquared) const {
+    if (positionsAtLastBuild(particles.size()) == nullptr || wallOffsetAtBuild_.size() != walls.size()) {
+        return true;
+    }
+    const double halfSkin = 0.5 * skin_;
+    if (maxDisplacementSquared > halfSkin * halfSkin) {
+        return true;
+    }
+    const double maxDisplacement = std::sqrt(maxDisplacementSquared);
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        const double offset = walls[w].normal().dot(walls[w].origin());
+        if (std::abs(offset - wallOffsetAtBuild_[w]) + maxDisplacement > skin_) {
+            return true;
         }
     }
+    return false;
+}
+
+bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls,
+                                         double maxDisplacementSquared) {
+    const bool stale = listsStale(particles, walls, maxDisplacementSquared);
     if (stale) {
         rebuild(particles, walls);
     }
@@ -225,13 +234,12 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
                                        const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                        const ParticleRangeAction& afterForces) {
     if (threads_ > 1) {
-        if (incomingStart_.size() != particles.size() + 1) {
-            buildIncomingIndex(particles.size());
-        }
         if (species.anyFriction()) {
-            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, afterForces);
+            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, false, nullptr,
+                                          afterForces);
         } else {
-            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, afterForces);
+            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, false, nullptr,
+                                           afterForces);
         }
         return;
     }
@@ -252,6 +260,31 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
     if (afterForces) {
         afterForces(0, particles.size());
     }
+}
+
+void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHandler& walls,
+                                              const SpeciesHandler& species, const Vec3& gravity,
+                                              double timeStep, bool renumber, const ParticleRangeMove& move,
+                                              const ParticleRangeAction& afterForces) {
+    if (threads_ > 1) {
+        if (species.anyFriction()) {
+            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, renumber, &move,
+                                          afterForces);
+        } else {
+            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, renumber, &move,
+                                           afterForces);
+        }
+        return;
+    }
+    const DisplacementCheck moved = move(0, particles.size());
+    if (moved.nonFinite) {
+        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+    }
+    if (renumber) {
+        sortParticlesByCell(particles);
+    }
+    rebuildIfNeeded(particles, walls, moved.maxSquared);
+    computeForces(particles, walls, species, gravity, timeStep, afterForces);
 }
 
 // The serial force loops. Each particle's force is the sum, in this order, of m g, its contacts as

@@ -107,6 +107,20 @@ public:
     void computeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                        const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces = {});
 
+    /// What the time loop does to a range [begin, end) of particles before the forces (the first
+    /// half kick and the drift); it returns how far they moved from positionsAtLastBuild().
+    using ParticleRangeMove = std::function<DisplacementCheck(std::size_t begin, std::size_t end)>;
+
+    /// A time step's particle work, in one parallel region when there are several threads (one
+    /// region instead of two saves a start and an end of a thread team, about 3 us of a 100 us
+    /// step here): `move` on each thread's range of this step; once all have moved, renumbering
+    /// by cell if `renumber` (sortParticlesByCell) and a rebuild if rebuildIfNeeded asks for one,
+    /// on one thread; then computeForces' work with `afterForces`. The walls must have moved
+    /// already. Throws NumericalInstability, computing no forces, if a position is not finite.
+    void moveAndComputeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
+                              const Vec3& gravity, double timeStep, bool renumber,
+                              const ParticleRangeMove& move, const ParticleRangeAction& afterForces);
+
     /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
                                  const SpeciesHandler& species) const;
@@ -145,7 +159,11 @@ private:
     template <bool Friction>
     void computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                 bool renumber, const ParticleRangeMove* move,
                                  const ParticleRangeAction& afterForces);
+    void prepareParallelBuffers(const ParticleHandler& particles, const WallHandler& walls, bool friction);
+    bool listsStale(const ParticleHandler& particles, const WallHandler& walls,
+                    double maxDisplacementSquared) const;
     template <bool Friction>
     void computeForcesOfRange(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                               const Vec3& gravity, double timeStep, unsigned team,
@@ -176,6 +194,7 @@ private:
     struct ForceScratch {
         PairContactBlock pairs;
         WallContactBlock walls;
+        DisplacementCheck moved; ///< how far this thread's particles moved this step
         alignas(64) unsigned char padding[256];
     };
     std::vector<ForceScratch> scratch_ = std::vector<ForceScratch>(1);

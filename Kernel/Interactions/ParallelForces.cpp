@@ -21,9 +21,11 @@
 
 #include "Interactions/ContactBlocks.h"
 #include "Interactions/InteractionHandler.h"
+#include "Interactions/NumericalInstability.h"
 #include "Math/FloatingPoint.h"
 
 #include <algorithm>
+#include <exception>
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -65,13 +67,14 @@ void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
     }
 }
 
-template <bool Friction>
-void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
-                                                 const SpeciesHandler& species, const Vec3& gravity,
-                                                 double timeStep, const ParticleRangeAction& afterForces) {
+void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles, const WallHandler& walls,
+                                                bool friction) {
+    if (incomingStart_.size() != particles.size() + 1) {
+        buildIncomingIndex(particles.size());
+    }
     pairForce_.resize(pairs_.size());
     pairTouching_.resize(pairs_.size());
-    if constexpr (Friction) {
+    if (friction) {
         pairTorqueOnFirst_.resize(pairs_.size());
         pairTorqueOnSecond_.resize(pairs_.size());
     }
@@ -79,9 +82,20 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
     for (WallBlockSums& sums : wallSums_) {
         sums.resize(particles.size());
     }
+}
+
+template <bool Friction>
+void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
+                                                 const SpeciesHandler& species, const Vec3& gravity,
+                                                 double timeStep, bool renumber,
+                                                 const ParticleRangeMove* move,
+                                                 const ParticleRangeAction& afterForces) {
+    prepareParallelBuffers(particles, walls, Friction);
     const unsigned teams = threads_;
     scratch_.resize(teams);
     balancer_.ranges(particles.size(), teams); // this step's ranges, read by each thread below
+    bool nonFinite = false;
+    std::exception_ptr failure; // from the renumbering or rebuild (none may leave the region)
 #pragma omp parallel num_threads(teams)
     {
         flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
@@ -90,7 +104,49 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 #else
         const unsigned team = 0;
 #endif
-        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
+        bool computeTheForces = true;
+        if (move != nullptr) {
+            // 0. The time loop's kick and drift of this thread's range; then every thread takes the
+            // same decision from all the ranges' displacements.
+            const std::vector<std::int64_t>& start = balancer_.currentRanges();
+            scratch_[team].moved =
+                (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]));
+#pragma omp barrier
+            DisplacementCheck all;
+            for (unsigned t = 0; t < teams; ++t) {
+                all.maxSquared = std::max(all.maxSquared, scratch_[t].moved.maxSquared);
+                all.nonFinite = all.nonFinite || scratch_[t].moved.nonFinite;
+            }
+            computeTheForces = !all.nonFinite;
+            if (computeTheForces && (renumber || listsStale(particles, walls, all.maxSquared))) {
+                // Every thread has decided before the lists change under the decision.
+#pragma omp barrier
+#pragma omp single
+                {
+                    try {
+                        if (renumber) {
+                            sortParticlesByCell(particles);
+                        }
+                        rebuildIfNeeded(particles, walls, all.maxSquared);
+                        prepareParallelBuffers(particles, walls, Friction);
+                    } catch (...) {
+                        failure = std::current_exception();
+                    }
+                } // (its end is a barrier: every thread sees the new lists, or the failure)
+                computeTheForces = !failure;
+            }
+#pragma omp master
+            nonFinite = all.nonFinite;
+        }
+        if (computeTheForces) {
+            computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
+        }
+    }
+    if (nonFinite) {
+        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+    }
+    if (failure) {
+        std::rethrow_exception(failure);
     }
     // 3. Each wall's total from its block sums (WallBlockSums.h).
     for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -324,9 +380,11 @@ template void InteractionHandler::computeForcesOfRange<false>(ParticleHandler&, 
                                                               unsigned, const ParticleRangeAction&);
 template void InteractionHandler::computeForcesInParallel<true>(ParticleHandler&, WallHandler&,
                                                                 const SpeciesHandler&, const Vec3&, double,
+                                                                bool, const ParticleRangeMove*,
                                                                 const ParticleRangeAction&);
 template void InteractionHandler::computeForcesInParallel<false>(ParticleHandler&, WallHandler&,
                                                                  const SpeciesHandler&, const Vec3&, double,
+                                                                 bool, const ParticleRangeMove*,
                                                                  const ParticleRangeAction&);
 
 } // namespace janssen

@@ -139,13 +139,16 @@ public:
 
 } // namespace
 
-TEST(TimeStep, NaNStopsTheRunWithCode3AndDumpsTheState) {
-    // solve() returns 3 in the step the NaN appears, writes <output>/<name>_blowup.csv with one row
-    // per particle (the NaN visible in it), and never hands a non-finite state to writeOutput.
+namespace {
+
+/// solve() returns 3 in the step the NaN appears, writes <output>/<name>_blowup.csv with one row
+/// per particle (the NaN visible in it), and never hands a non-finite state to writeOutput.
+void expectTheNaNStopsTheRun(unsigned threads) {
     std::string pattern = (std::filesystem::temp_directory_path() / "janssen_timestep_XXXXXX").string();
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
     const std::filesystem::path directory = pattern;
     NaNInjection sim;
+    sim.interactions().setThreadCount(threads);
     sim.setOutputDirectory(directory.string());
     const int status = sim.solve();
     EXPECT_EQ(status, 3);
@@ -172,6 +175,18 @@ TEST(TimeStep, NaNStopsTheRunWithCode3AndDumpsTheState) {
     EXPECT_EQ(dataRows, 5) << text;
     EXPECT_NE(text.find("nan"), std::string::npos) << text;
     std::filesystem::remove_all(directory);
+}
+
+} // namespace
+
+TEST(TimeStep, NaNStopsTheRunWithCode3AndDumpsTheState) {
+    expectTheNaNStopsTheRun(1);
+}
+
+TEST(TimeStep, NaNStopsATwoThreadRunTheSameWay) {
+    // Two threads find it inside the step's parallel region, where no exception may leave: the
+    // region must end first, computing no forces, and then throw.
+    expectTheNaNStopsTheRun(2);
 }
 
 TEST(TimeStep, StrongDampingAtOneFifthOfTheContactTimeIsRefused) {
