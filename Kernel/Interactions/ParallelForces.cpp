@@ -9,6 +9,9 @@
 //
 // Thread t owns the particles [first[t], first[t+1]) and is the only one to write their forces,
 // torques and springs:
+//  0. in a time step (moveAndComputeForces), it first kicks and drifts its particles; after a
+//     barrier every thread reads all ranges' displacements and so takes the same decision on a
+//     renumbering or list rebuild, which one thread then does while the others wait;
 //  1. it evaluates the pairs of its rows whose partner j lies in a later range ("crossing") into
 //     per-pair buffers;
 //  2. (after a barrier) it sums each of its particles in the serial order: m g, the buffered
