@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <memory>
 
 using namespace janssen;
 
@@ -174,4 +175,44 @@ TEST(ThreadIndependence, RenumberingIsAPermutationAndASortedBedStaysAsItIs) {
     EXPECT_EQ(pour.particles().id, sortedIds);
     EXPECT_NE(pour.interactions().positionsAtLastBuild(after.size()), nullptr) << "the lists stay valid";
     EXPECT_EQ(pour.interactions().rebuildCount(), rebuilds);
+}
+
+TEST(ThreadIndependence, FewerParticlesThanThreadsOrNoneStepOnTwoThreads) {
+    // The ranges start at multiples of 64 particles, so with 3 grains one thread gets all of them
+    // and the other none; with no grains both get none. Both must step like one thread.
+    auto run = [](unsigned threads, int grains) {
+        auto simulation = std::make_unique<DPMBase>();
+        DPMBase& sim = *simulation;
+        sim.interactions().setThreadCount(threads);
+        LinearViscoelasticFrictionLaw::Parameters law;
+        law.contactTime = 1e-3;
+        law.restitution = 0.5;
+        law.slidingFriction = 0.5;
+        const auto s = sim.species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
+        sim.walls().emplace<InfiniteWall>("base", s, Vec3(0, 0, -1), Vec3(0, 0, 0));
+        for (int i = 0; i < grains; ++i) {
+            sim.particles().add(Vec3(3e-3 * i, 0, 1.1e-3 + 1e-3 * i), 1e-3, s, 2500.0);
+        }
+        sim.setTimeStep(2e-5);
+        for (int step = 0; step < 500; ++step) {
+            sim.timeStep();
+        }
+        return simulation;
+    };
+    const auto serialRun = run(1, 3);
+    const auto twoRun = run(2, 3);
+    const DPMBase& serial = *serialRun;
+    const DPMBase& two = *twoRun;
+    ASSERT_EQ(two.particles().size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+        EXPECT_EQ(std::memcmp(serial.particles().position[i].data(), two.particles().position[i].data(),
+                              sizeof(Vec3)),
+                  0)
+            << "grain " << i;
+    }
+    EXPECT_EQ(std::memcmp(serial.walls()[0].force().data(), two.walls()[0].force().data(), sizeof(Vec3)), 0);
+    EXPECT_LT(serial.walls()[0].force().z(), 0.0) << "the grains must press on the base (force on it: -z)";
+    const auto empty = run(2, 0);
+    EXPECT_EQ(empty->step(), 500u);
+    EXPECT_EQ(empty->walls()[0].force().norm(), 0.0);
 }
