@@ -61,7 +61,7 @@ public:
     /// The number of threads of the force loops.
     unsigned threadCount() const { return threads_; }
     /// The particle ranges of the threads for the next force loop (ThreadRangeBalancer.h): thread t
-    /// owns [ranges[t], ranges[t + 1]). The time loop's kick and drift use the same split.
+    /// owns [ranges[t], ranges[t + 1]); moveAndComputeForces kicks and drifts by the same split.
     const std::vector<std::int64_t>& threadRanges(std::size_t particleCount) {
         return balancer_.ranges(particleCount, threads_);
     }
