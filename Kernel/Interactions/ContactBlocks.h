@@ -308,4 +308,15 @@ void evaluatePairBlock(PairContactBlock& block, bool friction, double timeStep);
 /// wallContactForce<Friction>, and the wall's torque as the serial wall loop computes it.
 void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall, bool friction, double timeStep);
 
+/// Evaluates a block of wall contacts (if it holds any) and adds it (addWallBlock).
+template <bool Friction>
+void evaluateAndAddWallBlock(WallContactBlock& block, ParticleHandler& particles, const InfiniteWall& wall,
+                             Vec3* springs, WallBlockAccumulator& wallSums, double timeStep) {
+    if (block.count == 0) {
+        return;
+    }
+    evaluateWallBlock(block, wall, Friction, timeStep);
+    addWallBlock<Friction>(block, particles, springs, wallSums);
+}
+
 } // namespace janssen

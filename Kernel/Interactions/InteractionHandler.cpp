@@ -46,17 +46,6 @@ void evaluatePairs(PairContactBlock& block, ParticleHandler& particles, double t
     addPairBlock<Friction>(block, particles, springs);
 }
 
-/// The same for a block of wall contacts, handing the wall's shares to its block sums.
-template <bool Friction>
-void evaluateWallContacts(WallContactBlock& block, ParticleHandler& particles, const InfiniteWall& wall,
-                          Vec3* springs, WallBlockAccumulator& wallSums, double timeStep) {
-    if (block.count == 0) {
-        return;
-    }
-    evaluateWallBlock(block, wall, Friction, timeStep);
-    addWallBlock<Friction>(block, particles, springs, wallSums);
-}
-
 } // namespace
 
 void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
@@ -352,11 +341,11 @@ void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandl
             appendWallContact<Friction>(block, particles, species, wall, i, static_cast<std::uint32_t>(k),
                                         overlap, list.spring[k]);
             if (block.full()) {
-                evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallSums,
-                                               timeStep);
+                evaluateAndAddWallBlock<Friction>(block, particles, wall, list.spring.data(), wallSums,
+                                                  timeStep);
             }
         }
-        evaluateWallContacts<Friction>(block, particles, wall, list.spring.data(), wallSums, timeStep);
+        evaluateAndAddWallBlock<Friction>(block, particles, wall, list.spring.data(), wallSums, timeStep);
         wallSums.finish();
         wall.addForce(sums.totalForce(), sums.totalTorque());
     }

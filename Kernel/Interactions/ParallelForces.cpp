@@ -357,14 +357,12 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 appendWallContact<Friction>(wallBlock, particles, species, wall, i,
                                             static_cast<std::uint32_t>(k), overlap, list.spring[k]);
                 if (wallBlock.full()) {
-                    evaluateWallBlock(wallBlock, wall, Friction, timeStep);
-                    addWallBlock<Friction>(wallBlock, particles, list.spring.data(), wallSums);
+                    evaluateAndAddWallBlock<Friction>(wallBlock, particles, wall, list.spring.data(),
+                                                      wallSums, timeStep);
                 }
             }
-            if (wallBlock.count > 0) {
-                evaluateWallBlock(wallBlock, wall, Friction, timeStep);
-                addWallBlock<Friction>(wallBlock, particles, list.spring.data(), wallSums);
-            }
+            evaluateAndAddWallBlock<Friction>(wallBlock, particles, wall, list.spring.data(), wallSums,
+                                              timeStep);
             wallSums.finish();
         }
         // This range's forces are final: no other thread adds to them any more.
