@@ -97,8 +97,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
     const unsigned teams = threads_;
     scratch_.resize(teams);
     balancer_.ranges(particles.size(), teams); // this step's ranges, read by each thread below
-    bool nonFinite = false;
-    std::exception_ptr failure; // from the renumbering or rebuild (none may leave the region)
+    std::exception_ptr failure;                // from the renumbering or rebuild (none may leave the region)
 #pragma omp parallel num_threads(teams)
     {
         flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
@@ -138,13 +137,14 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                 } // (its end is a barrier: every thread sees the new lists, or the failure)
                 computeTheForces = !failure;
             }
-#pragma omp master
-            nonFinite = all.nonFinite;
         }
         if (computeTheForces) {
             computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
         }
     }
+    const bool nonFinite =
+        move != nullptr && std::any_of(scratch_.begin(), scratch_.end(),
+                                       [](const ForceScratch& s) { return s.moved.nonFinite; });
     if (nonFinite) {
         throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
     }
