@@ -10,7 +10,11 @@
 /// process, alternating one repeat of each in turn, so that they share the machine's noise (each
 /// variant has its own copy of the bed). A variant is `base` (the bed as above), `frictionless`
 /// (mu = mu_w = 0: the frictionless contact kernels, no rotation), `vtk<N>` (a VTK frame every N
-/// steps into --scratch), or `cg<N>` (a coarse-grained vertical stress profile every N steps).
+/// steps into --scratch), `cg<N>` (a coarse-grained vertical stress profile every N steps) or
+/// `threads<N>` (the bed on N threads, whatever --threads says). Besides each variant's median, it
+/// prints the median of the per-round ratios to the first variant: a round's repeats run within
+/// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
+/// (`--compare threads1,threads2` measures what a second thread gives).
 /// `--micro` times two parts of a step in isolation on the bed: the rotational half of the kicks,
 /// and the per-wall force and torque sums in the wall-contact loop.
 
@@ -67,6 +71,7 @@ struct Variant {
     bool friction = true;
     std::uint64_t vtkEvery = 0; ///< steps between VTK frames; 0 = none
     std::uint64_t cgEvery = 0;  ///< steps between CG profiles; 0 = none
+    unsigned threads = 0;       ///< OpenMP threads; 0 = --threads
 };
 
 Variant parseVariant(const std::string& name) {
@@ -86,8 +91,15 @@ Variant parseVariant(const std::string& name) {
         variant.vtkEvery = every(3);
     } else if (name.rfind("cg", 0) == 0) {
         variant.cgEvery = every(2);
+    } else if (name.rfind("threads", 0) == 0) {
+        const std::uint64_t threads = std::stoull(name.substr(7));
+        if (threads == 0 || threads > 256) {
+            throw std::invalid_argument("variant '" + name + "': the thread count must be 1 to 256");
+        }
+        variant.threads = static_cast<unsigned>(threads);
     } else {
-        throw std::invalid_argument("unknown variant '" + name + "' (base, frictionless, vtk<N>, cg<N>)");
+        throw std::invalid_argument("unknown variant '" + name +
+                                    "' (base, frictionless, vtk<N>, cg<N>, threads<N>)");
     }
     return variant;
 }
@@ -274,9 +286,9 @@ int main(int argc, char** argv) {
         "export-lammps", po::value(&settings.lammpsData),
         "write the settled bed as a LAMMPS data file and exit")(
         "compare", po::value(&settings.compare)->default_value(settings.compare),
-        "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps)")(
-        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
-        "folder for the vtk<N> variants' frames")(
+        "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps), "
+        "threads<N> (N threads)")("scratch", po::value(&settings.scratch)->default_value(settings.scratch),
+                                  "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
         "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
@@ -376,10 +388,10 @@ int main(int argc, char** argv) {
         run.variant = variant;
         run.bed = std::make_unique<PaperBed>(settings, variant.friction);
         PaperBed& copy = *run.bed;
-        copy.interactions().setThreadCount(settings.threads);
+        const unsigned threads = variant.threads > 0 ? variant.threads : settings.threads;
+        copy.interactions().setThreadCount(threads);
         if (settings.equalShares) {
-            copy.interactions().fixThreadShares(
-                std::vector<double>(settings.threads, 1.0 / settings.threads));
+            copy.interactions().fixThreadShares(std::vector<double>(threads, 1.0 / threads));
         }
         copy.setupInitialConditions();
         applyRestart(restart, copy);
@@ -461,13 +473,19 @@ int main(int argc, char** argv) {
     for (const Run& run : runs) {
         const auto [lowest, highest] = std::minmax_element(run.rates.begin(), run.rates.end());
         const auto runStats = run.bed->contactStatistics();
-        std::printf("%s: median %.4g (%.3f of %s), spread %.4g-%.4g, %zu outputs, %zu list rebuilds in %zu "
-                    "steps, contacts %zu + %zu wall (neighbour-list pairs %zu)\n",
+        std::vector<double> roundRatios;
+        for (std::size_t r = 0; r < run.rates.size(); ++r) {
+            roundRatios.push_back(run.rates[r] / runs.front().rates[r]);
+        }
+        const auto [lowestRatio, highestRatio] = std::minmax_element(roundRatios.begin(), roundRatios.end());
+        std::printf("%s: median %.4g (%.3f of %s; per round %.3f, %.3f-%.3f), spread %.4g-%.4g, %zu outputs, "
+                    "%zu list rebuilds in %zu steps, contacts %zu + %zu wall (neighbour-list pairs %zu)\n",
                     run.variant.name.c_str(), median(run.rates), median(run.rates) / reference,
-                    runs.front().variant.name.c_str(), *lowest, *highest, run.outputs, run.rebuilds,
-                    settings.repeats * settings.steps, runStats.particleContacts, runStats.wallContacts,
+                    runs.front().variant.name.c_str(), median(roundRatios), *lowestRatio, *highestRatio,
+                    *lowest, *highest, run.outputs, run.rebuilds, settings.repeats * settings.steps,
+                    runStats.particleContacts, runStats.wallContacts,
                     run.bed->interactions().pairList().size());
-        if (settings.threads > 1) {
+        if (run.bed->interactions().threadCount() > 1) {
             std::printf("%s: the threads' shares of the particles at the end:", run.variant.name.c_str());
             for (double share : run.bed->interactions().threadShares()) {
                 std::printf(" %.3f", share);
