@@ -8,6 +8,7 @@
 #include "Interactions/ContactKernels.h"
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
+#include "Interactions/PassSignal.h"
 #include "Interactions/ThreadRangeBalancer.h"
 #include "Interactions/WallBlockSums.h"
 #include "Particles/ParticleHandler.h"
@@ -185,7 +186,11 @@ private:
     std::vector<std::uint32_t> incomingPair_;
     std::vector<std::uint32_t> incomingRow_; ///< the row i of each incoming pair
     ThreadRangeBalancer balancer_;           ///< the threads' particle ranges, sized by their speeds
-    std::vector<WallBlockSums> wallSums_;    ///< each wall's per-block sums (WallBlockSums.h)
+    /// Each thread's signal that the crossing pairs into its range are in the buffers, raised
+    /// for pass forcePass_ (one pass per parallel force computation).
+    std::vector<PassSignal> crossingReady_;
+    std::uint64_t forcePass_ = 0;
+    std::vector<WallBlockSums> wallSums_; ///< each wall's per-block sums (WallBlockSums.h)
 
     // Each thread's scratch blocks of the force loops (ContactBlocks.h), on the heap (about 40 KiB),
     // so that the handler stays copyable. The padding keeps one thread's blocks off the cache lines

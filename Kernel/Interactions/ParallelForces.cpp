@@ -7,20 +7,26 @@
 // Floating-point addition is not associative, so keeping exactly these orders is what makes the
 // result independent of the thread count.
 //
-// Thread t owns the particles [first[t], first[t+1]) and is the only one to write their forces,
-// torques and springs:
+// Thread t owns the particles [first[t], first[t+1]) and is the only one to write their forces
+// and torques:
 //  0. in a time step (moveAndComputeForces), it first kicks and drifts its particles; after a
 //     barrier every thread reads all ranges' displacements and so takes the same decision on a
 //     renumbering or list rebuild, which one thread then does while the others wait;
-//  1. it evaluates the pairs of its rows whose partner j lies in a later range ("crossing") into
-//     per-pair buffers;
-//  2. (after a barrier) it sums each of its particles in the serial order: m g, the buffered
-//     crossing contributions of lower ranges (their rows precede the whole range), then its rows,
-//     whose crossing pairs come from the buffers and whose other pairs are evaluated here, in
-//     blocks (ContactBlocks.h), then its particles' wall contacts, wall by wall; their forces are
-//     then final, and it hands its range to computeForces' afterForces (the second half kick).
-//     Its range starts at a multiple of the wall sums' block, so it sums whole blocks;
+//  1. it evaluates the pairs whose row i lies in a lower range and whose partner j lies in its own
+//     ("crossing" pairs) into per-pair buffers, advancing their springs, and raises its signal
+//     (PassSignal.h);
+//  2. it sums each of its particles in the serial order: m g, the buffered crossing contributions
+//     (their rows precede the whole range), then its rows, whose other pairs are evaluated here in
+//     blocks (ContactBlocks.h) and whose own crossing pairs come from the buffers of the later
+//     ranges, which it waits for only before the rows that can have any; then its particles' wall
+//     contacts, wall by wall. Their forces are then final, and it hands its range to
+//     computeForces' afterForces (the second half kick). Its range starts at a multiple of the
+//     wall sums' block, so it sums whole blocks;
 //  3. (after the parallel region) each wall's total is summed from the block sums.
+// The signals replace a barrier between 1 and 2, at which every thread waited for the slowest.
+// A later range evaluates the crossing pairs, not the rows' owner, because it can do so at once,
+// while the owner has most of its rows to do first; the owner's wait is what keeps its particles'
+// velocities unchanged (by its second half kick) until the later ranges have read them.
 
 #include "Interactions/ContactBlocks.h"
 #include "Interactions/InteractionHandler.h"
@@ -97,7 +103,11 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
     const unsigned teams = threads_;
     scratch_.resize(teams);
     balancer_.ranges(particles.size(), teams); // this step's ranges, read by each thread below
-    std::exception_ptr failure;                // from the renumbering or rebuild (none may leave the region)
+    if (crossingReady_.size() != teams) {
+        crossingReady_ = std::vector<PassSignal>(teams);
+    }
+    ++forcePass_;               // the number the threads' signals are raised for in this call
+    std::exception_ptr failure; // from the renumbering or rebuild (none may leave the region)
 #pragma omp parallel num_threads(teams)
     {
         flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
@@ -161,7 +171,8 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 
 // The work of one thread, in its own function so that the compiler sees the arrays through local
 // pointers rather than through the shared variables of the parallel region (which it would reload
-// after every store). The barriers and the loop over walls bind to the caller's parallel region.
+// after every store). It runs inside the caller's parallel region and waits for the other threads
+// only through their signals.
 template <bool Friction>
 void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHandler& walls,
                                               const SpeciesHandler& species, const Vec3& gravity,
@@ -182,11 +193,16 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     Vec3* const force = particles.force.data();
     Vec3* const torque = particles.torque.data();
     {
-        const std::int64_t begin = balancer_.currentRanges()[team];
-        const std::int64_t end = balancer_.currentRanges()[team + 1];
+        // The balancer is given this thread's work from here on, without its wait in 2b.
+        const double workStart = wallClockSeconds();
+        const std::vector<std::int64_t>& ranges = balancer_.currentRanges();
+        const auto teams = static_cast<unsigned>(ranges.size() - 1);
+        const std::uint64_t pass = forcePass_;
+        const std::int64_t begin = ranges[team];
+        const std::int64_t end = ranges[team + 1];
         PairContactBlock& block = scratch_[team].pairs;
 
-        // 1. The crossing pairs of this range's rows, into the per-pair buffers.
+        // 1. The crossing pairs into this range, into the per-pair buffers.
         auto storeCrossing = [&]() {
             if (block.count == 0) {
                 return;
@@ -204,24 +220,22 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             block.count = 0;
         };
         block.count = 0;
-        // The last range has no later one, so no crossing pairs: it skips the scan. Rows further
-        // than the list's longest reach below the range's end have no crossing pairs either.
-        const bool lastRange = end == static_cast<std::int64_t>(particles.size());
-        const std::int64_t scanBegin = std::max(begin, end - static_cast<std::int64_t>(pairs_.longestReach));
-        for (std::int64_t index = scanBegin; index < end && !lastRange; ++index) {
+        // Only rows within the list's longest reach below the range can have a partner in it.
+        const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
+        for (std::int64_t index = std::max<std::int64_t>(0, begin - reach); index < begin; ++index) {
             const auto i = static_cast<std::uint32_t>(index);
-            // A row's partners are sorted, so its crossing pairs are its last ones: find where they
-            // start from the end (most rows have none).
+            // A row's partners are sorted: those in this range follow those below it and precede
+            // those above it. Search from the end (most rows have none here).
             std::uint32_t crossingStart = rowStart[i + 1];
-            while (crossingStart > rowStart[i] && partner[crossingStart - 1] >= end) {
+            while (crossingStart > rowStart[i] && partner[crossingStart - 1] >= begin) {
                 --crossingStart;
             }
-            if (crossingStart == rowStart[i + 1]) {
+            if (crossingStart == rowStart[i + 1] || partner[crossingStart] >= end) {
                 continue;
             }
             const Vec3 xi = position[i];
             const RowParticle row(particles, i);
-            for (std::uint32_t e = crossingStart; e < rowStart[i + 1]; ++e) {
+            for (std::uint32_t e = crossingStart; e < rowStart[i + 1] && partner[e] < end; ++e) {
                 const std::uint32_t j = partner[e];
                 const Vec3 separation = xi - position[j];
                 const double distanceSquared = separation.squaredNorm();
@@ -242,10 +256,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             }
         }
         storeCrossing();
-#pragma omp barrier
-        // The balancer times the work between the two barriers: every thread waits for the slowest
-        // there. (Phase 1 lies before the first barrier, which all threads wait for anyway.)
-        const double phaseTwoStart = wallClockSeconds();
+        crossingReady_[team].raise(pass);
 
         // 2a. Gravity and the crossing contributions from lower ranges.
         for (std::int64_t row = begin; row < end; ++row) {
@@ -293,8 +304,22 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             bufferedCount = 0;
             addPairBlock<Friction, true>(block, particles, spring);
         };
+        // The rows from waitRow on can have partners in later ranges: before them, this thread
+        // waits for those ranges' crossing pairs (the time waited is not this range's work).
+        const std::int64_t waitRow = std::max(begin, end - reach);
+        double waited = 0.0;
+        auto waitForLaterRanges = [&]() {
+            const double waitStart = wallClockSeconds();
+            for (unsigned later = team + 1; later < teams && ranges[later] < end + reach; ++later) {
+                crossingReady_[later].waitFor(pass);
+            }
+            waited = wallClockSeconds() - waitStart;
+        };
         block.count = 0;
         for (std::int64_t index = begin; index < end; ++index) {
+            if (index == waitRow) {
+                waitForLaterRanges();
+            }
             const auto i = static_cast<std::uint32_t>(index);
             const Vec3 xi = position[i];
             const RowParticle row(particles, i);
@@ -330,6 +355,9 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     addBlock();
                 }
             }
+        }
+        if (waitRow == end) {
+            waitForLaterRanges(); // an empty range
         }
         addBlock();
 
@@ -369,7 +397,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         if (afterForces) {
             afterForces(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
         }
-        balancer_.record(team, wallClockSeconds() - phaseTwoStart);
+        balancer_.record(team, wallClockSeconds() - workStart - waited);
     }
 }
 
