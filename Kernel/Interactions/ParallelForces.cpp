@@ -258,8 +258,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         storeCrossing();
         crossingReady_[team].raise(pass);
 
-        // 2a. Gravity and the crossing contributions from lower ranges.
-        for (std::int64_t row = begin; row < end; ++row) {
+        // 2a. Gravity and the crossing contributions from lower ranges. Only the particles within
+        // the list's longest reach above the range's start can have any.
+        const std::int64_t incomingEnd = begin == 0 ? begin : std::min(end, begin + reach);
+        for (std::int64_t row = begin; row < incomingEnd; ++row) {
             const auto p = static_cast<std::uint32_t>(row);
             Vec3 sum = particles.mass[p] * gravity;
             Vec3 torqueSum = Vec3::Zero();
@@ -275,6 +277,11 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             }
             force[p] = sum;
             torque[p] = torqueSum;
+        }
+        for (std::int64_t row = incomingEnd; row < end; ++row) {
+            const auto p = static_cast<std::uint32_t>(row);
+            force[p] = particles.mass[p] * gravity;
+            torque[p].setZero();
         }
 
         // 2b. The rows in order. A buffered crossing pair takes a slot too, so that the block adds
