@@ -8,9 +8,10 @@
 #include "Interactions/ContactKernels.h"
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
-#include "Interactions/PassSignal.h"
 #include "Interactions/ThreadRangeBalancer.h"
 #include "Interactions/WallBlockSums.h"
+#include "Parallel/PassSignal.h"
+#include "Parallel/ThreadTeam.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/WallHandler.h"
@@ -190,6 +191,7 @@ private:
     /// for pass forcePass_ (one pass per parallel force computation).
     std::vector<PassSignal> crossingReady_;
     std::uint64_t forcePass_ = 0;
+    LazyThreadTeam threadTeam_;           ///< the threads of the parallel loops, started on first use
     std::vector<WallBlockSums> wallSums_; ///< each wall's per-block sums (WallBlockSums.h)
 
     // Each thread's scratch blocks of the force loops (ContactBlocks.h), on the heap (about 40 KiB),

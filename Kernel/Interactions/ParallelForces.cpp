@@ -1,4 +1,5 @@
-// The force loops on several threads (OpenMP), giving the serial loops' result bit for bit.
+// The force loops on several threads (a ThreadTeam, Parallel/ThreadTeam.h), giving the serial loops' result
+// bit for bit.
 //
 // In the serial loops a particle's force is m g, then its contacts as the partner j of
 // lower-numbered particles (in increasing order of those), then its own row (increasing j), then
@@ -22,7 +23,7 @@
 //     contacts, wall by wall. Their forces are then final, and it hands its range to
 //     computeForces' afterForces (the second half kick). Its range starts at a multiple of the
 //     wall sums' block, so it sums whole blocks;
-//  3. (after the parallel region) each wall's total is summed from the block sums.
+//  3. (after the team's job) each wall's total is summed from the block sums.
 // The signals replace a barrier between 1 and 2, at which every thread waited for the slowest.
 // A later range evaluates the crossing pairs, not the rows' owner, because it can do so at once,
 // while the owner has most of its rows to do first; the owner's wait is what keeps its particles'
@@ -34,22 +35,15 @@
 #include "Math/FloatingPoint.h"
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
-
-#if defined(_OPENMP)
-#include <omp.h>
-#endif
 
 namespace janssen {
 
 namespace {
 
 double wallClockSeconds() {
-#if defined(_OPENMP)
-    return omp_get_wtime();
-#else
-    return 0.0;
-#endif
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 } // namespace
@@ -107,15 +101,10 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
         crossingReady_ = std::vector<PassSignal>(teams);
     }
     ++forcePass_;               // the number the threads' signals are raised for in this call
-    std::exception_ptr failure; // from the renumbering or rebuild (none may leave the region)
-#pragma omp parallel num_threads(teams)
-    {
+    std::exception_ptr failure; // from the renumbering or rebuild (none may pass a barrier)
+    ThreadTeam& threadTeam = threadTeam_.get(teams);
+    threadTeam.run([&](unsigned team) {
         flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
-#if defined(_OPENMP)
-        const auto team = static_cast<unsigned>(omp_get_thread_num());
-#else
-        const unsigned team = 0;
-#endif
         bool computeTheForces = true;
         if (move != nullptr) {
             // 0. The time loop's kick and drift of this thread's range; then every thread takes the
@@ -123,7 +112,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
             const std::vector<std::int64_t>& start = balancer_.currentRanges();
             scratch_[team].moved =
                 (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]));
-#pragma omp barrier
+            threadTeam.barrier(team);
             DisplacementCheck all;
             for (unsigned t = 0; t < teams; ++t) {
                 all.maxSquared = std::max(all.maxSquared, scratch_[t].moved.maxSquared);
@@ -132,9 +121,8 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
             computeTheForces = !all.nonFinite;
             if (computeTheForces && (renumber || listsStale(particles, walls, all.maxSquared))) {
                 // Every thread has decided before the lists change under the decision.
-#pragma omp barrier
-#pragma omp single
-                {
+                threadTeam.barrier(team);
+                if (team == 0) {
                     try {
                         if (renumber) {
                             sortParticlesByCell(particles);
@@ -144,14 +132,15 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                     } catch (...) {
                         failure = std::current_exception();
                     }
-                } // (its end is a barrier: every thread sees the new lists, or the failure)
+                }
+                threadTeam.barrier(team); // every thread sees the new lists, or the failure
                 computeTheForces = !failure;
             }
         }
         if (computeTheForces) {
             computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
         }
-    }
+    });
     const bool nonFinite =
         move != nullptr && std::any_of(scratch_.begin(), scratch_.end(),
                                        [](const ForceScratch& s) { return s.moved.nonFinite; });
@@ -170,9 +159,9 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
 }
 
 // The work of one thread, in its own function so that the compiler sees the arrays through local
-// pointers rather than through the shared variables of the parallel region (which it would reload
-// after every store). It runs inside the caller's parallel region and waits for the other threads
-// only through their signals.
+// pointers rather than through the variables the job lambda captures (which it would reload
+// after every store). It runs as the caller's thread-team job and waits for the other threads only
+// through their signals.
 template <bool Friction>
 void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHandler& walls,
                                               const SpeciesHandler& species, const Vec3& gravity,

@@ -1,0 +1,75 @@
+#pragma once
+/// \file PassSignal.h
+/// A signal one thread raises for the others when its share of some work is done, where the work
+/// repeats in numbered passes (one per time step). It holds the number of the last pass it was
+/// raised for, so it never needs lowering, and a thread waits only for the threads whose results
+/// it reads, instead of all of them at a barrier (ParallelForces.cpp, ThreadTeam.h).
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
+namespace janssen {
+
+/// One thread's "done with pass p" flag, on a cache line of its own (see the file comment).
+class alignas(64) PassSignal {
+public:
+    PassSignal() = default;
+    /// A copy holds the same pass (the force loop's owner stays copyable).
+    PassSignal(const PassSignal& other) : pass_(other.pass_.load(std::memory_order_relaxed)) {}
+    /// Takes the other's pass.
+    PassSignal& operator=(const PassSignal& other) {
+        pass_.store(other.pass_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+        return *this;
+    }
+
+    /// Announces that this thread's work of `pass` is done: everything it wrote before is visible
+    /// to a thread that has waited for the pass.
+    void raise(std::uint64_t pass) {
+        // seq_cst with a waiter's sleepers_ increment and its re-check of the pass: either the
+        // waiter sees the pass before it sleeps, or this sees the sleeper and wakes it (a system
+        // call, made only then).
+        pass_.store(pass, std::memory_order_seq_cst);
+        if (sleepers_.load(std::memory_order_seq_cst) > 0) {
+            pass_.notify_all();
+        }
+    }
+
+    /// Returns once the signal was raised for `pass` (or a later one). Spins for up to
+    /// `spinSeconds`, as a step's waits are microseconds, then sleeps: with more threads than
+    /// free cores the thread waited for may need this core to get there.
+    void waitFor(std::uint64_t pass) const {
+        if (pass_.load(std::memory_order_acquire) >= pass) {
+            return;
+        }
+        const auto spinStart = std::chrono::steady_clock::now();
+        for (unsigned spins = 1; pass_.load(std::memory_order_acquire) < pass; ++spins) {
+#if defined(__x86_64__) || defined(__i386__)
+            _mm_pause();
+#endif
+            if (spins % 256 == 0 &&
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - spinStart).count() >
+                    spinSeconds) {
+                sleepers_.fetch_add(1, std::memory_order_seq_cst);
+                for (std::uint64_t seen; (seen = pass_.load(std::memory_order_seq_cst)) < pass;) {
+                    pass_.wait(seen, std::memory_order_seq_cst);
+                }
+                sleepers_.fetch_sub(1, std::memory_order_seq_cst);
+                return;
+            }
+        }
+    }
+
+    /// How long waitFor spins before it sleeps [s].
+    static constexpr double spinSeconds = 5e-5;
+
+private:
+    mutable std::atomic<std::uint64_t> pass_{0};
+    mutable std::atomic<unsigned> sleepers_{0}; ///< threads asleep (or about to be) in waitFor
+};
+
+} // namespace janssen

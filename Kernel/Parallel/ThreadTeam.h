@@ -1,0 +1,92 @@
+#pragma once
+/// \file ThreadTeam.h
+/// A fixed team of threads that runs one job at a time on all of them, the calling thread being
+/// member 0, and lets the members meet at barriers inside a job. It replaces an OpenMP parallel
+/// region per time step: on the 2-core test machine (a virtual machine) libgomp's region start,
+/// barrier and region end each cost the last thread to arrive about 2 us, a futex wake-up system
+/// call that it makes whether or not anyone sleeps, while a member here only writes a flag the
+/// others spin on (0.3 us; Documentation/Performance.md, "Thread team").
+///
+/// The members wait on PassSignals: they spin, as a step's waits are microseconds, and sleep once
+/// a wait is longer (a worker between runs: output, driver code, the end of the program; or a
+/// member waiting for one that has no core), instead of holding a core.
+///
+/// A job must not throw past a barrier: the other members would wait there forever. The force
+/// loops catch exceptions where they can occur and let them out after the job.
+
+#include "Parallel/PassSignal.h"
+
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <thread>
+#include <vector>
+
+namespace janssen {
+
+/// A team of threads for repeated parallel jobs (see the file comment).
+class ThreadTeam {
+public:
+    /// Starts size - 1 worker threads (size >= 1; the caller of run() is member 0).
+    explicit ThreadTeam(unsigned size);
+    /// Stops and joins the workers.
+    ~ThreadTeam();
+    ThreadTeam(const ThreadTeam&) = delete;
+    ThreadTeam& operator=(const ThreadTeam&) = delete;
+
+    /// The number of members, the caller included.
+    unsigned size() const { return size_; }
+
+    /// Runs job(member) on every member, member 0 on the calling thread, and returns when all have
+    /// finished. If members threw, the exception of the lowest-numbered one is rethrown here.
+    void run(const std::function<void(unsigned member)>& job);
+
+    /// Called by every member inside a job: returns once all members have called it (as often).
+    /// Everything a member wrote before it is visible to all after it.
+    void barrier(unsigned member);
+
+private:
+    /// What only one member writes, on a cache line of its own.
+    struct alignas(64) MemberState {
+        std::uint64_t barriersPassed = 0; ///< barrier() calls so far
+        std::exception_ptr failure;       ///< what its part of the last job threw
+    };
+
+    void workerLoop(unsigned member);
+
+    unsigned size_;
+    const std::function<void(unsigned)>* job_ = nullptr;
+    std::uint64_t jobsStarted_ = 0;    ///< written by member 0 only
+    bool stopping_ = false;            ///< set before the last "job", which ends the workers
+    PassSignal started_;               ///< member 0 has started job n
+    std::vector<PassSignal> finished_; ///< member m has finished job n
+    std::vector<PassSignal> arrived_;  ///< member m has reached its n-th barrier
+    std::vector<MemberState> members_;
+    std::vector<std::thread> workers_;
+};
+
+/// A thread team made on first use, for objects that must stay copyable: a copy starts without a
+/// team of its own (threads are not copied) and makes one when it first needs it.
+class LazyThreadTeam {
+public:
+    LazyThreadTeam() = default;
+    /// Starts without a team.
+    LazyThreadTeam(const LazyThreadTeam&) {}
+    /// Keeps its own team.
+    LazyThreadTeam& operator=(const LazyThreadTeam&) { return *this; }
+
+    /// The team of `size` members, made (or remade for another size) now if needed.
+    ThreadTeam& get(unsigned size) {
+        if (!team_ || team_->size() != size) {
+            team_.reset(); // the old workers stop before new ones start
+            team_ = std::make_unique<ThreadTeam>(size);
+        }
+        return *team_;
+    }
+
+private:
+    std::unique_ptr<ThreadTeam> team_;
+};
+
+} // namespace janssen
