@@ -26,7 +26,7 @@ void declareStandardKeys(ConfigSchema& schema) {
     schema.addInteger("random.seed", 5489, "", "seed of the random generator (insertion and the like)",
                       Range::nonNegative());
     schema.addInteger("parallel.threads", 1, "",
-                      "OpenMP threads of the force loops; results are the same bit for bit for any count",
+                      "threads of the force loops; results are the same bit for bit for any count",
                       Range::closed(1, 256));
     schema.addInteger("parallel.sort_interval", 1000, "steps",
                       "renumber the particles by linked cell every this many steps (0 = never; LAMMPS's "

@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
         "repeats", po::value(&repeats)->default_value(repeats),
         "timed repeats per size")("warmup", po::value(&warmup)->default_value(warmup),
                                   "untimed steps before timing (the seams settle)")(
-        "threads", po::value(&threads)->default_value(threads), "OpenMP threads")(
+        "threads", po::value(&threads)->default_value(threads), "threads of the force loops")(
         "sort-interval", po::value(&sortInterval)->default_value(sortInterval),
         "renumber the particles by cell before timing and every this many steps (0: never)");
     po::variables_map arguments;

@@ -71,7 +71,7 @@ struct Variant {
     bool friction = true;
     std::uint64_t vtkEvery = 0; ///< steps between VTK frames; 0 = none
     std::uint64_t cgEvery = 0;  ///< steps between CG profiles; 0 = none
-    unsigned threads = 0;       ///< OpenMP threads; 0 = --threads
+    unsigned threads = 0;       ///< threads of the force loops; 0 = --threads
 };
 
 Variant parseVariant(const std::string& name) {
@@ -278,8 +278,9 @@ int main(int argc, char** argv) {
         "restart file of the settled bed: read if it exists, else written after settling (default: "
         "settled-bed-N<N>-tc<tc>.restart in the current directory)")(
         "threads", po::value(&settings.threads)->default_value(settings.threads),
-        "OpenMP threads")("wall-velocity", po::value(&settings.wallVelocity)->default_value(0.0),
-                          "if > 0, the x = W wall moves outward at this speed [m/s] during the timed steps")(
+        "threads of the force loops")(
+        "wall-velocity", po::value(&settings.wallVelocity)->default_value(0.0),
+        "if > 0, the x = W wall moves outward at this speed [m/s] during the timed steps")(
         "sort-interval", po::value(&settings.sortInterval)->default_value(settings.sortInterval),
         "renumber the particles by linked cell every this many steps (0 = never; also once before timing "
         "and before --export-lammps; the drivers' default parallel.sort_interval is 1000 too)")(

@@ -4,6 +4,7 @@ file(GLOB unit_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.
 add_executable(unit-tests ${unit_test_sources})
 target_link_libraries(unit-tests PRIVATE JanssenKernel janssen_options GTest::gtest GTest::gtest_main)
 include(GoogleTest)
-# OMP_WAIT_POLICY=passive: the two-thread tests must not spin-wait when CTest runs other tests
-# beside them on a 2-core machine (they timed out at 300 s that way; passive, they take 8 s).
-gtest_discover_tests(unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+# The multi-threaded tests share 2 cores with the other tests CTest runs beside them: the force
+# loops' threads spin only 50 us before they sleep (Kernel/Parallel/PassSignal.h), so they do not
+# hold a core another test needs.
+gtest_discover_tests(unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
