@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -39,21 +40,29 @@ public:
         }
     }
 
-    /// Returns once the signal was raised for `pass` (or a later one). Spins for up to
-    /// `spinSeconds`, as a step's waits are microseconds, then sleeps: with more threads than
-    /// free cores the thread waited for may need this core to get there.
+    /// Returns once the signal was raised for `pass` (or a later one). Spins first, as a step's
+    /// waits are microseconds; after `spinSeconds` it also yields the core at each check (with
+    /// more threads than free cores, the thread waited for may need this one to get there), and
+    /// after `yieldSeconds` it sleeps (a wait that long is not inside a step).
     void waitFor(std::uint64_t pass) const {
         if (pass_.load(std::memory_order_acquire) >= pass) {
             return;
         }
-        const auto spinStart = std::chrono::steady_clock::now();
+        const auto start = std::chrono::steady_clock::now();
+        double waited = 0.0;
         for (unsigned spins = 1; pass_.load(std::memory_order_acquire) < pass; ++spins) {
+            if (waited < spinSeconds) {
 #if defined(__x86_64__) || defined(__i386__)
-            _mm_pause();
+                _mm_pause();
 #endif
-            if (spins % 256 == 0 &&
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - spinStart).count() >
-                    spinSeconds) {
+            } else {
+                std::this_thread::yield();
+            }
+            if (spins % 64 != 0) {
+                continue;
+            }
+            waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (waited > yieldSeconds) {
                 sleepers_.fetch_add(1, std::memory_order_seq_cst);
                 for (std::uint64_t seen; (seen = pass_.load(std::memory_order_seq_cst)) < pass;) {
                     pass_.wait(seen, std::memory_order_seq_cst);
@@ -64,8 +73,12 @@ public:
         }
     }
 
-    /// How long waitFor spins before it sleeps [s].
+    /// How long waitFor only spins [s].
     static constexpr double spinSeconds = 5e-5;
+    /// How long waitFor waits before it sleeps [s]. Waking a sleeping thread took 70-200 us on the
+    /// test machine, so a limit near that let two threads put each other to sleep every step
+    /// (each woke the other late, which then waited long enough to sleep); measured at 50 us.
+    static constexpr double yieldSeconds = 2e-3;
 
 private:
     mutable std::atomic<std::uint64_t> pass_{0};

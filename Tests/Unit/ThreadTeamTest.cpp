@@ -97,7 +97,7 @@ TEST(ThreadTeam, ATeamOfOneRunsOnTheCaller) {
 }
 
 TEST(ThreadTeam, IdleWorkersSleepInsteadOfSpinning) {
-    // After a job, three workers spin at most PassSignal::spinSeconds (50 us) and then sleep: over
+    // After a job, three workers wait at most PassSignal::yieldSeconds (2 ms) and then sleep: over
     // 200 ms of idling they use well under the 600 ms of CPU time that spinning would take.
     ThreadTeam team(4);
     team.run([](unsigned) {});
