@@ -56,9 +56,9 @@ public:
     /// The skin in use [m].
     double skin() const { return skin_; }
 
-    /// Threads of the force loops (a ThreadTeam; 1 = the serial loops). Any thread count gives the same
-    /// forces bit for bit: the parallel loops store each pair's force and add them to the particles
-    /// in the serial loop's order (ParallelForces.cpp).
+    /// Threads of the force loops (a ThreadTeam; 1 = the serial loops). Any thread count gives the
+    /// same forces bit for bit: the parallel loops store each pair's force and add them to the
+    /// particles in the serial loop's order (ParallelForces.cpp).
     void setThreadCount(unsigned threads) { threads_ = threads > 0 ? threads : 1; }
     /// The number of threads of the force loops.
     unsigned threadCount() const { return threads_; }

@@ -1,5 +1,5 @@
-// The force loops on several threads (a ThreadTeam, Parallel/ThreadTeam.h), giving the serial loops' result
-// bit for bit.
+// The force loops on several threads (a ThreadTeam, Parallel/ThreadTeam.h), giving the serial
+// loops' result bit for bit.
 //
 // In the serial loops a particle's force is m g, then its contacts as the partner j of
 // lower-numbered particles (in increasing order of those), then its own row (increasing j), then
