@@ -223,13 +223,7 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
                                        const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                        const ParticleRangeAction& afterForces) {
     if (threads_ > 1) {
-        if (species.anyFriction()) {
-            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, false, nullptr,
-                                          afterForces);
-        } else {
-            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, false, nullptr,
-                                           afterForces);
-        }
+        computeForcesOnThreads(particles, walls, species, gravity, timeStep, false, nullptr, afterForces);
         return;
     }
     for (std::size_t i = 0; i < particles.size(); ++i) {
@@ -251,18 +245,25 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
     }
 }
 
+void InteractionHandler::computeForcesOnThreads(ParticleHandler& particles, WallHandler& walls,
+                                                const SpeciesHandler& species, const Vec3& gravity,
+                                                double timeStep, bool renumber, const ParticleRangeMove* move,
+                                                const ParticleRangeAction& afterForces) {
+    if (species.anyFriction()) {
+        computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, renumber, move,
+                                      afterForces);
+    } else {
+        computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, renumber, move,
+                                       afterForces);
+    }
+}
+
 void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHandler& walls,
                                               const SpeciesHandler& species, const Vec3& gravity,
                                               double timeStep, bool renumber, const ParticleRangeMove& move,
                                               const ParticleRangeAction& afterForces) {
     if (threads_ > 1) {
-        if (species.anyFriction()) {
-            computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, renumber, &move,
-                                          afterForces);
-        } else {
-            computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, renumber, &move,
-                                           afterForces);
-        }
+        computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces);
         return;
     }
     const DisplacementCheck moved = move(0, particles.size());

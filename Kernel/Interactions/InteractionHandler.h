@@ -158,6 +158,10 @@ private:
     template <bool Friction>
     void computeWallForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                            double timeStep);
+    // The parallel loops with the frictional or the frictionless kernels, as the species need.
+    void computeForcesOnThreads(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
+                                const Vec3& gravity, double timeStep, bool renumber,
+                                const ParticleRangeMove* move, const ParticleRangeAction& afterForces);
     template <bool Friction>
     void computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep,
