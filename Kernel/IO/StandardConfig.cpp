@@ -34,6 +34,14 @@ void declareStandardKeys(ConfigSchema& schema) {
                       "more than one to pay (Documentation/Performance.md); particles keep their ids; "
                       "changes the trajectory's bits (the order of force sums), not the physics",
                       Range::nonNegative());
+    schema.addDouble("neighbours.skin", 0.1, "",
+                     "Verlet skin as a fraction of the largest particle diameter: the lists hold pairs "
+                     "closer than r_i + r_j + skin and are rebuilt once a particle has moved half of it; "
+                     "thinner = shorter lists, more rebuilds; 0.05-0.2 cost the same within a few % "
+                     "(Documentation/Performance.md, \"The Verlet skin\"); no effect on the forces, but "
+                     "the renumbering's cells are one diameter plus the skin wide, so with "
+                     "parallel.sort_interval > 0 the order of the force sums, and the bits, follow it",
+                     Range::leftOpen(0.0, 1.0));
 }
 
 void applyStandardKeys(const Config& config, DPMBase& simulation) {
@@ -53,6 +61,7 @@ void applyStandardKeys(const Config& config, DPMBase& simulation) {
     simulation.random() = RandomGenerator(config.get<std::uint64_t>("random.seed"));
     simulation.interactions().setThreadCount(config.get<unsigned>("parallel.threads"));
     simulation.setSortInterval(config.get<std::uint64_t>("parallel.sort_interval"));
+    simulation.interactions().setSkinFraction(config.get<double>("neighbours.skin"));
 }
 
 OutputSettings OutputSettings::fromConfig(const Config& config) {

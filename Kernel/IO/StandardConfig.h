@@ -7,6 +7,7 @@
 ///     [output] name, csv_interval, vtk_interval, vtk_compress, restart_interval, progress
 ///     [random] seed
 ///     [parallel] threads, sort_interval
+///     [neighbours] skin
 
 #include "IO/Config.h"
 
@@ -17,10 +18,11 @@ namespace janssen {
 
 class DPMBase;
 
-/// Declares the [time], [output], [random] and [parallel] keys listed in the file comment.
+/// Declares the [time], [output], [random], [parallel] and [neighbours] keys listed in the file comment.
 void declareStandardKeys(ConfigSchema& schema);
 
-/// Sets the simulation's name, end time, time step (or fraction) and random seed from the config.
+/// Sets the simulation's name, end time, time step (or fraction), random seed, threads, renumbering
+/// interval and Verlet skin from the config.
 void applyStandardKeys(const Config& config, DPMBase& simulation);
 
 /// What the output layer writes and how often, from the [output] section.

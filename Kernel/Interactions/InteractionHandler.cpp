@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace janssen {
 
@@ -47,6 +49,15 @@ void evaluatePairs(PairContactBlock& block, ParticleHandler& particles, double t
 }
 
 } // namespace
+
+void InteractionHandler::setSkinFraction(double fraction) {
+    if (!(fraction > 0.0) || !std::isfinite(fraction)) {
+        throw std::invalid_argument("the Verlet skin fraction must be positive and finite, got " +
+                                    std::to_string(fraction));
+    }
+    skinFraction_ = fraction;
+    valid_ = false;
+}
 
 void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
     if (particles.empty()) {
@@ -138,7 +149,7 @@ void InteractionHandler::rebuild(const ParticleHandler& particles, const WallHan
         }
     }
     const double maxDiameter = 2.0 * particles.maxRadius();
-    skin_ = requestedSkin_ > 0.0 ? requestedSkin_ : 0.1 * (maxDiameter > 0.0 ? maxDiameter : 1.0);
+    skin_ = requestedSkin_ > 0.0 ? requestedSkin_ : skinFraction_ * (maxDiameter > 0.0 ? maxDiameter : 1.0);
 
     // Collect every spring that must survive: those in the current lists (particles are only ever
     // appended, so their indices stay valid) and any restored from a file.

@@ -11,7 +11,9 @@
 /// variant has its own copy of the bed). A variant is `base` (the bed as above), `frictionless`
 /// (mu = mu_w = 0: the frictionless contact kernels, no rotation), `vtk<N>` (a VTK frame every N
 /// steps into --scratch), `cg<N>` (a coarse-grained vertical stress profile every N steps) or
-/// `threads<N>` (the bed on N threads, whatever --threads says). Besides each variant's median, it
+/// `threads<N>` (the bed on N threads, whatever --threads says) or `skin<F>` (a Verlet skin of F
+/// times the largest diameter instead of 0.1; `--compare skin0.1,skin0.05` with `--wall-velocity`
+/// measures the trade of list length against rebuilds). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
 /// (`--compare threads1,threads2` measures what a second thread gives).
@@ -72,6 +74,7 @@ struct Variant {
     std::uint64_t vtkEvery = 0; ///< steps between VTK frames; 0 = none
     std::uint64_t cgEvery = 0;  ///< steps between CG profiles; 0 = none
     unsigned threads = 0;       ///< threads of the force loops; 0 = --threads
+    double skinFraction = 0.0;  ///< Verlet skin / largest diameter; 0 = the default
 };
 
 Variant parseVariant(const std::string& name) {
@@ -97,9 +100,14 @@ Variant parseVariant(const std::string& name) {
             throw std::invalid_argument("variant '" + name + "': the thread count must be 1 to 256");
         }
         variant.threads = static_cast<unsigned>(threads);
+    } else if (name.rfind("skin", 0) == 0) {
+        variant.skinFraction = std::stod(name.substr(4));
+        if (!(variant.skinFraction > 0.0 && variant.skinFraction <= 1.0)) {
+            throw std::invalid_argument("variant '" + name + "': the skin fraction must be in (0, 1]");
+        }
     } else {
         throw std::invalid_argument("unknown variant '" + name +
-                                    "' (base, frictionless, vtk<N>, cg<N>, threads<N>)");
+                                    "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>)");
     }
     return variant;
 }
@@ -288,8 +296,9 @@ int main(int argc, char** argv) {
         "write the settled bed as a LAMMPS data file and exit")(
         "compare", po::value(&settings.compare)->default_value(settings.compare),
         "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps), "
-        "threads<N> (N threads)")("scratch", po::value(&settings.scratch)->default_value(settings.scratch),
-                                  "folder for the vtk<N> variants' frames")(
+        "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter)")(
+        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
+        "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
         "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
@@ -395,6 +404,9 @@ int main(int argc, char** argv) {
             copy.interactions().fixThreadShares(std::vector<double>(threads, 1.0 / threads));
         }
         copy.setupInitialConditions();
+        if (variant.skinFraction > 0.0) {
+            copy.interactions().setSkinFraction(variant.skinFraction); // before the lists are built
+        }
         applyRestart(restart, copy);
         if (settings.sortInterval > 0) {
             copy.setSortInterval(settings.sortInterval);

@@ -1,11 +1,14 @@
 // Results do not depend on the thread count: the same frictional scene (poured grains, walls, one
-// of them moving) run with 1 and 2 threads gives the same trajectory bit for bit.
+// of them moving) run with 1 and 2 threads gives the same trajectory bit for bit. Nor on the
+// Verlet skin, which changes only how many non-touching pairs the lists hold and how often they
+// are rebuilt (SkinIndependence below).
 
 #include "DPMBase.h"
 #include "Particles/RandomInsertion.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
 
@@ -215,4 +218,47 @@ TEST(ThreadIndependence, FewerParticlesThanThreadsOrNoneStepOnTwoThreads) {
     const auto empty = run(2, 0);
     EXPECT_EQ(empty->step(), 500u);
     EXPECT_EQ(empty->walls()[0].force().norm(), 0.0);
+}
+
+TEST(SkinIndependence, ThinAndThickSkinsGiveTheSameTrajectoryBitForBit) {
+    // A pair's force is added only while it touches, in the row's order of partners, so a skin of
+    // 1 % or 50 % of the diameter (rebuilds almost every step, or rarely, on one and two threads)
+    // must give the default's trajectory exactly; a contact missed by a late rebuild would not.
+    Pour standard(1), thin(1), thick(1), thinOnTwo(2);
+    thin.interactions().setSkinFraction(0.01);
+    thick.interactions().setSkinFraction(0.5);
+    thinOnTwo.interactions().setSkinFraction(0.01);
+    for (int step = 0; step < 4000; ++step) {
+        standard.timeStep();
+        thin.timeStep();
+        thick.timeStep();
+        thinOnTwo.timeStep();
+    }
+    EXPECT_GT(standard.contactStatistics().particleContacts, 100u);
+    EXPECT_GT(thin.interactions().rebuildCount(), 3 * standard.interactions().rebuildCount());
+    EXPECT_LT(thick.interactions().rebuildCount(), standard.interactions().rebuildCount());
+    EXPECT_GT(thick.interactions().pairList().size(), 2 * thin.interactions().pairList().size());
+    for (Pour* other : {&thin, &thick, &thinOnTwo}) {
+        EXPECT_TRUE(sameBits(standard.particles().position, other->particles().position));
+        EXPECT_TRUE(sameBits(standard.particles().velocity, other->particles().velocity));
+        EXPECT_TRUE(sameBits(standard.particles().angularVelocity, other->particles().angularVelocity));
+        EXPECT_TRUE(sameBits(standard.particles().force, other->particles().force));
+        for (std::size_t w = 0; w < standard.walls().size(); ++w) {
+            EXPECT_EQ(std::memcmp(standard.walls()[w].force().data(), other->walls()[w].force().data(),
+                                  sizeof(Vec3)),
+                      0)
+                << "wall " << w;
+        }
+    }
+}
+
+TEST(SkinIndependence, ANonPositiveOrNonFiniteSkinIsRefused) {
+    InteractionHandler handler;
+    EXPECT_THROW(handler.setSkinFraction(0.0), std::invalid_argument);
+    EXPECT_THROW(handler.setSkinFraction(-0.1), std::invalid_argument);
+    EXPECT_THROW(handler.setSkinFraction(std::nan("")), std::invalid_argument);
+    EXPECT_THROW(handler.setSkinFraction(INFINITY), std::invalid_argument);
+    EXPECT_DOUBLE_EQ(handler.skinFraction(), 0.1) << "a refused value changes nothing";
+    handler.setSkinFraction(0.05);
+    EXPECT_DOUBLE_EQ(handler.skinFraction(), 0.05);
 }
