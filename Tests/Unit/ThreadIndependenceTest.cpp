@@ -54,6 +54,22 @@ bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
+/// Expects the particles' positions, velocities, angular velocities and forces and the walls'
+/// forces of the two runs to be equal bit for bit.
+void expectSameState(const DPMBase& expected, const DPMBase& actual) {
+    EXPECT_TRUE(sameBits(expected.particles().position, actual.particles().position));
+    EXPECT_TRUE(sameBits(expected.particles().velocity, actual.particles().velocity));
+    EXPECT_TRUE(sameBits(expected.particles().angularVelocity, actual.particles().angularVelocity));
+    EXPECT_TRUE(sameBits(expected.particles().force, actual.particles().force));
+    ASSERT_EQ(expected.walls().size(), actual.walls().size());
+    for (std::size_t w = 0; w < expected.walls().size(); ++w) {
+        EXPECT_EQ(
+            std::memcmp(expected.walls()[w].force().data(), actual.walls()[w].force().data(), sizeof(Vec3)),
+            0)
+            << "wall " << w;
+    }
+}
+
 } // namespace
 
 TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameTrajectoryBitForBit) {
@@ -67,18 +83,7 @@ TEST(ThreadIndependence, OneAndTwoThreadsGiveTheSameTrajectoryBitForBit) {
     EXPECT_GT(stats.particleContacts, 100u);
     EXPECT_GT(stats.wallContacts, 20u);
     EXPECT_GT(serial.interactions().rebuildCount(), 5u);
-    for (Pour* parallel : {&two}) {
-        EXPECT_TRUE(sameBits(serial.particles().position, parallel->particles().position));
-        EXPECT_TRUE(sameBits(serial.particles().velocity, parallel->particles().velocity));
-        EXPECT_TRUE(sameBits(serial.particles().angularVelocity, parallel->particles().angularVelocity));
-        EXPECT_TRUE(sameBits(serial.particles().force, parallel->particles().force));
-        for (std::size_t w = 0; w < serial.walls().size(); ++w) {
-            EXPECT_EQ(std::memcmp(serial.walls()[w].force().data(), parallel->walls()[w].force().data(),
-                                  sizeof(Vec3)),
-                      0)
-                << "wall " << w;
-        }
-    }
+    expectSameState(serial, two);
 }
 
 TEST(ThreadIndependence, SortingByCellKeepsTheRunIndependentOfTheThreadCount) {
@@ -108,14 +113,7 @@ TEST(ThreadIndependence, FrictionlessKernelsAreThreadIndependentToo) {
         two.timeStep();
     }
     EXPECT_GT(serial.contactStatistics().particleContacts, 100u);
-    EXPECT_TRUE(sameBits(serial.particles().position, two.particles().position));
-    EXPECT_TRUE(sameBits(serial.particles().velocity, two.particles().velocity));
-    EXPECT_TRUE(sameBits(serial.particles().force, two.particles().force));
-    for (std::size_t w = 0; w < serial.walls().size(); ++w) {
-        EXPECT_EQ(std::memcmp(serial.walls()[w].force().data(), two.walls()[w].force().data(), sizeof(Vec3)),
-                  0)
-            << "wall " << w;
-    }
+    expectSameState(serial, two);
 }
 
 TEST(ThreadIndependence, AnySplitOfTheParticlesAmongThreadsGivesTheSameBits) {
@@ -238,17 +236,8 @@ TEST(SkinIndependence, ThinAndThickSkinsGiveTheSameTrajectoryBitForBit) {
     EXPECT_GT(thin.interactions().rebuildCount(), 3 * standard.interactions().rebuildCount());
     EXPECT_LT(thick.interactions().rebuildCount(), standard.interactions().rebuildCount());
     EXPECT_GT(thick.interactions().pairList().size(), 2 * thin.interactions().pairList().size());
-    for (Pour* other : {&thin, &thick, &thinOnTwo}) {
-        EXPECT_TRUE(sameBits(standard.particles().position, other->particles().position));
-        EXPECT_TRUE(sameBits(standard.particles().velocity, other->particles().velocity));
-        EXPECT_TRUE(sameBits(standard.particles().angularVelocity, other->particles().angularVelocity));
-        EXPECT_TRUE(sameBits(standard.particles().force, other->particles().force));
-        for (std::size_t w = 0; w < standard.walls().size(); ++w) {
-            EXPECT_EQ(std::memcmp(standard.walls()[w].force().data(), other->walls()[w].force().data(),
-                                  sizeof(Vec3)),
-                      0)
-                << "wall " << w;
-        }
+    for (const Pour* other : {&thin, &thick, &thinOnTwo}) {
+        expectSameState(standard, *other);
     }
 }
 
