@@ -38,9 +38,8 @@ void declareStandardKeys(ConfigSchema& schema) {
                      "Verlet skin as a fraction of the largest particle diameter: the lists hold pairs "
                      "closer than r_i + r_j + skin and are rebuilt once a particle has moved half of it; "
                      "thinner = shorter lists, more rebuilds; 0.05-0.2 cost the same within a few % "
-                     "(Documentation/Performance.md, \"The Verlet skin\"); no effect on the forces, but "
-                     "the renumbering's cells are one diameter plus the skin wide, so with "
-                     "parallel.sort_interval > 0 the order of the force sums, and the bits, follow it",
+                     "(Documentation/Performance.md, \"The Verlet skin\"); the trajectory is the same bit "
+                     "for bit for any skin",
                      Range::leftOpen(0.0, 1.0));
 }
 

@@ -63,8 +63,11 @@ void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
     if (particles.empty()) {
         return;
     }
+    // Cells of the default skin's width whatever skin the lists use, so that the skin changes no
+    // particle's number and hence no bit of the trajectory (the order of the force sums).
+    const double maxDiameter = 2.0 * particles.maxRadius();
     LinkedCellGrid grid;
-    grid.build(particles.position, 2.0 * particles.maxRadius() + std::max(skin_, 0.0) + 1e-12);
+    grid.build(particles.position, maxDiameter + defaultSkinFraction * maxDiameter + 1e-12);
     const std::vector<std::uint32_t> newToOld = grid.particlesByCell();
     // A bed at rest keeps its order: then there is nothing to renumber and the lists stay valid.
     bool unchanged = true;

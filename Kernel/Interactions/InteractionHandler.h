@@ -53,11 +53,13 @@ public:
     /// The Verlet skin [m]: extra distance beyond contact that the lists include. Non-positive
     /// means "choose": skinFraction() times the largest particle diameter, set at the next rebuild.
     void setSkin(double skin) { requestedSkin_ = skin; }
+    /// The skin fraction the lists use unless told otherwise.
+    static constexpr double defaultSkinFraction = 0.1;
     /// The skin as a fraction of the largest particle diameter, used unless setSkin gave one in
-    /// metres (default 0.1). A thinner skin gives shorter lists and more rebuilds; the forces are
-    /// the same bit for bit (but sortParticlesByCell's cells are as wide as the lists' reach, so a
-    /// renumbering orders the particles, and the force sums, by it). Marks the lists stale.
-    /// Throws std::invalid_argument unless positive and finite.
+    /// metres (default defaultSkinFraction). A thinner skin gives shorter lists and more rebuilds;
+    /// the trajectory is the same bit for bit (sortParticlesByCell numbers the particles by cells
+    /// of the default skin's width, whatever the skin). Marks the lists stale. Throws
+    /// std::invalid_argument unless positive and finite.
     void setSkinFraction(double fraction);
     /// See setSkinFraction.
     double skinFraction() const { return skinFraction_; }
@@ -219,7 +221,7 @@ private:
     std::vector<ForceScratch> scratch_ = std::vector<ForceScratch>(1);
 
     double requestedSkin_ = 0.0;
-    double skinFraction_ = 0.1;
+    double skinFraction_ = defaultSkinFraction;
     double skin_ = 0.0;
     bool valid_ = false;
     std::size_t rebuildCount_ = 0;

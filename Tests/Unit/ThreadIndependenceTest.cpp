@@ -222,7 +222,8 @@ TEST(SkinIndependence, ThinAndThickSkinsGiveTheSameTrajectoryBitForBit) {
     // A pair's force is added only while it touches, in the row's order of partners, so a skin of
     // 1 % or 50 % of the diameter (rebuilds almost every step, or rarely, on one and two threads)
     // must give the default's trajectory exactly; a contact missed by a late rebuild would not.
-    Pour standard(1), thin(1), thick(1), thinOnTwo(2);
+    // The particles are renumbered every 500 steps, by cells that do not depend on the skin.
+    Pour standard(1, 500), thin(1, 500), thick(1, 500), thinOnTwo(2, 500);
     thin.interactions().setSkinFraction(0.01);
     thick.interactions().setSkinFraction(0.5);
     thinOnTwo.interactions().setSkinFraction(0.01);
