@@ -34,13 +34,14 @@ void declareStandardKeys(ConfigSchema& schema) {
                       "more than one to pay (Documentation/Performance.md); particles keep their ids; "
                       "changes the trajectory's bits (the order of force sums), not the physics",
                       Range::nonNegative());
-    schema.addDouble("neighbours.skin", 0.1, "",
-                     "Verlet skin as a fraction of the largest particle diameter: the lists hold pairs "
-                     "closer than r_i + r_j + skin and are rebuilt once a particle has moved half of it; "
-                     "thinner = shorter lists, more rebuilds; 0.05-0.2 cost the same within a few % "
-                     "(Documentation/Performance.md, \"The Verlet skin\"); the trajectory is the same bit "
-                     "for bit for any skin",
-                     Range::leftOpen(0.0, 1.0));
+    schema.addDouble(
+        "neighbours.skin", 0.1, "",
+        "Verlet skin as a fraction of the largest particle diameter: the lists hold pairs "
+        "closer than r_i + r_j + skin and are rebuilt once a particle has moved half of it; "
+        "thinner = shorter lists, more rebuilds; 0.05-0.1 were the fastest, 0.02 and 0.2 up to 7 % slower "
+        "(Documentation/Performance.md, \"The Verlet skin\"); the trajectory is the same bit "
+        "for bit for any skin",
+        Range::leftOpen(0.0, 1.0));
 }
 
 void applyStandardKeys(const Config& config, DPMBase& simulation) {

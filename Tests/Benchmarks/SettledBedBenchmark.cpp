@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -80,31 +81,42 @@ struct Variant {
 Variant parseVariant(const std::string& name) {
     Variant variant;
     variant.name = name;
-    auto every = [&](std::size_t prefix) {
-        const std::uint64_t steps = std::stoull(name.substr(prefix));
-        if (steps == 0) {
-            throw std::invalid_argument("variant '" + name + "': the interval must be at least one step");
+    // The number after a variant's prefix, within [low, high]; a clear error otherwise.
+    auto numberAfter = [&](std::size_t prefix, double low, double high, const char* what) {
+        const std::string text = name.substr(prefix);
+        std::size_t used = 0;
+        double value = 0.0;
+        try {
+            value = std::stod(text, &used);
+        } catch (const std::exception&) {
+            used = 0;
         }
-        return steps;
+        if (text.empty() || used != text.size() || !(value >= low && value <= high)) {
+            std::ostringstream message;
+            message << "variant '" << name << "': " << what << " must be a number in [" << low << ", " << high
+                    << "]";
+            throw std::invalid_argument(message.str());
+        }
+        return value;
+    };
+    auto whole = [&](std::size_t prefix, double high, const char* what) {
+        const double value = numberAfter(prefix, 1.0, high, what);
+        if (value != std::floor(value)) {
+            throw std::invalid_argument("variant '" + name + "': " + what + " must be a whole number");
+        }
+        return static_cast<std::uint64_t>(value);
     };
     if (name == "base") {
     } else if (name == "frictionless") {
         variant.friction = false;
     } else if (name.rfind("vtk", 0) == 0) {
-        variant.vtkEvery = every(3);
+        variant.vtkEvery = whole(3, 1e12, "the interval in steps");
     } else if (name.rfind("cg", 0) == 0) {
-        variant.cgEvery = every(2);
+        variant.cgEvery = whole(2, 1e12, "the interval in steps");
     } else if (name.rfind("threads", 0) == 0) {
-        const std::uint64_t threads = std::stoull(name.substr(7));
-        if (threads == 0 || threads > 256) {
-            throw std::invalid_argument("variant '" + name + "': the thread count must be 1 to 256");
-        }
-        variant.threads = static_cast<unsigned>(threads);
+        variant.threads = static_cast<unsigned>(whole(7, 256, "the thread count"));
     } else if (name.rfind("skin", 0) == 0) {
-        variant.skinFraction = std::stod(name.substr(4));
-        if (!(variant.skinFraction > 0.0 && variant.skinFraction <= 1.0)) {
-            throw std::invalid_argument("variant '" + name + "': the skin fraction must be in (0, 1]");
-        }
+        variant.skinFraction = numberAfter(4, 1e-6, 1.0, "the skin fraction");
     } else {
         throw std::invalid_argument("unknown variant '" + name +
                                     "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>)");
