@@ -240,22 +240,10 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, false, nullptr, afterForces);
         return;
     }
-    for (std::size_t i = 0; i < particles.size(); ++i) {
-        particles.force[i] = particles.mass[i] * gravity;
-        particles.torque[i].setZero();
-    }
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-        walls[w].resetForce();
-    }
     if (species.anyFriction()) {
-        computePairForces<true>(particles, species, timeStep);
-        computeWallForces<true>(particles, walls, species, timeStep);
+        computeForcesInChunks<true>(particles, walls, species, gravity, timeStep, afterForces);
     } else {
-        computePairForces<false>(particles, species, timeStep);
-        computeWallForces<false>(particles, walls, species, timeStep);
-    }
-    if (afterForces) {
-        afterForces(0, particles.size());
+        computeForcesInChunks<false>(particles, walls, species, gravity, timeStep, afterForces);
     }
 }
 
@@ -294,21 +282,70 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
 // The serial force loops. Each particle's force is the sum, in this order, of m g, its contacts as
 // the partner j of lower-numbered particles, its own row of partners, then its wall contacts; the
 // parallel loops (ParallelForces.cpp) add the same terms in the same order.
+//
+// One thread walks the particles in chunks: a chunk's rows, then its wall contacts, then its
+// kick (afterForces), while the chunk's particles are still in the cache. Once a chunk's rows are
+// done its forces are final, since a row adds only to its own particle and to higher-numbered
+// partners. Gravity is set just ahead of the rows, up to the list's longest reach beyond the
+// chunk. A wide bed no longer streams its particles from memory once for the pairs, once per wall
+// and once for the kick (Performance.md, "One pass over a wide bed").
+static_assert(InteractionHandler::defaultSerialChunk % wallSumBlock == 0,
+              "a chunk's wall contacts fill whole blocks of the wall sums");
+
+void InteractionHandler::setSerialChunk(std::uint32_t particles) {
+    if (particles == 0 || particles % wallSumBlock != 0) {
+        throw std::invalid_argument("the serial force chunk must be a positive multiple of " +
+                                    std::to_string(wallSumBlock) + " particles, got " +
+                                    std::to_string(particles));
+    }
+    serialChunk_ = particles;
+}
+
 template <bool Friction>
-void InteractionHandler::computePairForces(ParticleHandler& particles, const SpeciesHandler& species,
-                                           double timeStep) {
+void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallHandler& walls,
+                                               const SpeciesHandler& species, const Vec3& gravity,
+                                               double timeStep, const ParticleRangeAction& afterForces) {
+    const auto n = static_cast<std::uint32_t>(particles.size());
+    wallSums_.resize(walls.size());
+    for (WallBlockSums& sums : wallSums_) {
+        sums.resize(n);
+    }
+    const std::uint64_t reach = pairs_.longestReach;
+    std::uint32_t withGravity = 0;
+    for (std::uint32_t begin = 0; begin < n; begin += serialChunk_) {
+        const std::uint32_t end = std::min(n, begin + serialChunk_);
+        const auto reached = static_cast<std::uint32_t>(std::min<std::uint64_t>(n, end + reach));
+        for (; withGravity < reached; ++withGravity) {
+            particles.force[withGravity] = particles.mass[withGravity] * gravity;
+            particles.torque[withGravity].setZero();
+        }
+        computePairForcesOfRows<Friction>(particles, species, timeStep, begin, end);
+        computeWallForcesOfRange<Friction>(particles, walls, species, timeStep, begin, end,
+                                           scratch_.front().walls);
+        if (afterForces) {
+            afterForces(begin, end);
+        }
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        walls[w].resetForce();
+        walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
+    }
+}
+
+template <bool Friction>
+void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species,
+                                                 double timeStep, std::uint32_t begin, std::uint32_t end) {
     // Touching pairs are collected into blocks, evaluated by the vector kernel and added in list
     // order (ContactBlocks.h); the others only have their springs cleared.
     PairContactBlock& block = scratch_.front().pairs;
     block.count = 0;
-    const std::size_t n = particles.size();
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
     const Vec3* const position = particles.position.data();
     const double* const radius = particles.radius.data();
     const std::uint32_t* const rowStart = pairs_.rowStart.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
-    for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t i = begin; i < end; ++i) {
         const Vec3 xi = position[i];
         const RowParticle row(particles, i);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
@@ -332,19 +369,21 @@ void InteractionHandler::computePairForces(ParticleHandler& particles, const Spe
     evaluatePairs<Friction>(block, particles, timeStep, spring);
 }
 
+// The wall contacts of the particles [begin, end), wall by wall (begin a multiple of
+// wallSumBlock); the walls' shares go to their block sums (WallBlockSums.h).
 template <bool Friction>
-void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandler& walls,
-                                           const SpeciesHandler& species, double timeStep) {
-    WallContactBlock& block = scratch_.front().walls;
-    wallSums_.resize(walls.size());
+void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, const WallHandler& walls,
+                                                  const SpeciesHandler& species, double timeStep,
+                                                  std::uint32_t begin, std::uint32_t end,
+                                                  WallContactBlock& block) {
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
-        InfiniteWall& wall = walls[wi];
+        const InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];
-        WallBlockSums& sums = wallSums_[wi];
-        sums.resize(particles.size());
-        WallBlockAccumulator wallSums(sums, 0, static_cast<std::uint32_t>(particles.size()));
+        WallBlockAccumulator wallSums(wallSums_[wi], begin, end);
+        const auto first = static_cast<std::size_t>(
+            std::lower_bound(list.particle.begin(), list.particle.end(), begin) - list.particle.begin());
         block.count = 0;
-        for (std::size_t k = 0; k < list.particle.size(); ++k) {
+        for (std::size_t k = first; k < list.particle.size() && list.particle[k] < end; ++k) {
             const std::uint32_t i = list.particle[k];
             const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
             if (overlap <= 0.0) {
@@ -362,9 +401,16 @@ void InteractionHandler::computeWallForces(ParticleHandler& particles, WallHandl
         }
         evaluateAndAddWallBlock<Friction>(block, particles, wall, list.spring.data(), wallSums, timeStep);
         wallSums.finish();
-        wall.addForce(sums.totalForce(), sums.totalTorque());
     }
 }
+
+template void InteractionHandler::computeWallForcesOfRange<true>(ParticleHandler&, const WallHandler&,
+                                                                 const SpeciesHandler&, double, std::uint32_t,
+                                                                 std::uint32_t, WallContactBlock&);
+template void InteractionHandler::computeWallForcesOfRange<false>(ParticleHandler&, const WallHandler&,
+                                                                  const SpeciesHandler&, double,
+                                                                  std::uint32_t, std::uint32_t,
+                                                                  WallContactBlock&);
 
 ContactStatistics InteractionHandler::statistics(const ParticleHandler& particles, const WallHandler& walls,
                                                  const SpeciesHandler& species) const {

@@ -357,38 +357,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         }
         addBlock();
 
-        // 2c. This range's wall contacts, wall by wall; the wall's shares go to its block sums.
-        WallContactBlock& wallBlock = scratch_[team].walls;
-        for (std::size_t wi = 0; wi < walls.size(); ++wi) {
-            const InfiniteWall& wall = walls[wi];
-            WallCandidateList& list = wallLists_[wi];
-            WallBlockAccumulator wallSums(wallSums_[wi], static_cast<std::uint32_t>(begin),
-                                          static_cast<std::uint32_t>(end));
-            const auto lo =
-                static_cast<std::size_t>(std::lower_bound(list.particle.begin(), list.particle.end(),
-                                                          static_cast<std::uint32_t>(begin)) -
-                                         list.particle.begin());
-            wallBlock.count = 0;
-            for (std::size_t k = lo; k < list.particle.size() && list.particle[k] < end; ++k) {
-                const std::uint32_t i = list.particle[k];
-                const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
-                if (overlap <= 0.0) {
-                    if constexpr (Friction) {
-                        list.spring[k].setZero();
-                    }
-                    continue;
-                }
-                appendWallContact<Friction>(wallBlock, particles, species, wall, i,
-                                            static_cast<std::uint32_t>(k), overlap, list.spring[k]);
-                if (wallBlock.full()) {
-                    evaluateAndAddWallBlock<Friction>(wallBlock, particles, wall, list.spring.data(),
-                                                      wallSums, timeStep);
-                }
-            }
-            evaluateAndAddWallBlock<Friction>(wallBlock, particles, wall, list.spring.data(), wallSums,
-                                              timeStep);
-            wallSums.finish();
-        }
+        // 2c. This range's wall contacts, wall by wall.
+        computeWallForcesOfRange<Friction>(particles, walls, species, timeStep,
+                                           static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(end),
+                                           scratch_[team].walls);
         // This range's forces are final: no other thread adds to them any more.
         if (afterForces) {
             afterForces(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
