@@ -133,10 +133,12 @@ int main(int argc, char** argv) {
             return 0;
         }
         const RestartData bed = readRestartFile(bedFile);
-        // The last two columns tell how much of the bed is at rest: contacts per particle (pair and
-        // wall contacts after the timed steps) and the mean kinetic energy per particle.
-        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s\n", "N", "pts/s median", "min", "max", "ns/pts",
-                    "B/particle", "contacts/p", "E_kin/p [J]");
+        // The last four columns tell how much of the bed is at rest and what the force loop walks:
+        // contacts per particle (pair and wall contacts after the timed steps), the mean kinetic
+        // energy per particle, the neighbour-list pairs per particle and the list rebuilds during
+        // the timed steps.
+        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s\n", "N", "pts/s median", "min", "max",
+                    "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds");
         for (std::size_t copies : parseList(copiesText)) {
             const double memoryBefore = peakResidentBytes();
             TiledBed tiled(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, threads);
@@ -149,6 +151,7 @@ int main(int argc, char** argv) {
                 tiled.timeStep();
             }
             std::vector<double> rates;
+            const std::size_t rebuildsBefore = tiled.interactions().rebuildCount();
             const auto n = static_cast<double>(tiled.particles().size());
             for (std::size_t r = 0; r < repeats; ++r) {
                 const auto start = std::chrono::steady_clock::now();
@@ -167,9 +170,12 @@ int main(int argc, char** argv) {
             const ContactStatistics contacts = tiled.contactStatistics();
             const double contactsPerParticle =
                 static_cast<double>(contacts.particleContacts + contacts.wallContacts) / n;
-            std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g\n", n, median, rates.front(),
-                        rates.back(), 1e9 / median, bytesPerParticle, contactsPerParticle,
-                        tiled.particles().kineticEnergy() / n);
+            const double listPairsPerParticle =
+                static_cast<double>(tiled.interactions().pairList().size()) / n;
+            std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu\n", n, median,
+                        rates.front(), rates.back(), 1e9 / median, bytesPerParticle, contactsPerParticle,
+                        tiled.particles().kineticEnergy() / n, listPairsPerParticle,
+                        tiled.interactions().rebuildCount() - rebuildsBefore);
         }
     } catch (const std::exception& error) {
         std::cerr << "error: " << error.what() << "\n";
