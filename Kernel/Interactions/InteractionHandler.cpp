@@ -289,16 +289,16 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
 // partners. Gravity is set just ahead of the rows, up to the list's longest reach beyond the
 // chunk. A wide bed no longer streams its particles from memory once for the pairs, once per wall
 // and once for the kick (Performance.md, "One pass over a wide bed").
-static_assert(InteractionHandler::defaultSerialChunk % wallSumBlock == 0,
+static_assert(InteractionHandler::defaultForceChunk % wallSumBlock == 0,
               "a chunk's wall contacts fill whole blocks of the wall sums");
 
-void InteractionHandler::setSerialChunk(std::uint32_t particles) {
+void InteractionHandler::setForceChunk(std::uint32_t particles) {
     if (particles == 0 || particles % wallSumBlock != 0) {
-        throw std::invalid_argument("the serial force chunk must be a positive multiple of " +
+        throw std::invalid_argument("the force-loop chunk must be a positive multiple of " +
                                     std::to_string(wallSumBlock) + " particles, got " +
                                     std::to_string(particles));
     }
-    serialChunk_ = particles;
+    forceChunk_ = particles;
 }
 
 template <bool Friction>
@@ -312,8 +312,8 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
     }
     const std::uint64_t reach = pairs_.longestReach;
     std::uint32_t withGravity = 0;
-    for (std::uint32_t begin = 0; begin < n; begin += serialChunk_) {
-        const std::uint32_t end = std::min(n, begin + serialChunk_);
+    for (std::uint32_t begin = 0; begin < n; begin += forceChunk_) {
+        const std::uint32_t end = std::min(n, begin + forceChunk_);
         const auto reached = static_cast<std::uint32_t>(std::min<std::uint64_t>(n, end + reach));
         for (; withGravity < reached; ++withGravity) {
             particles.force[withGravity] = particles.mass[withGravity] * gravity;

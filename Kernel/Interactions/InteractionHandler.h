@@ -55,12 +55,12 @@ public:
     void setSkin(double skin) { requestedSkin_ = skin; }
     /// The skin fraction the lists use unless told otherwise.
     static constexpr double defaultSkinFraction = 0.1;
-    /// Particles per chunk of the one-thread force loop (rows, wall contacts and kick of a chunk
+    /// Particles per chunk of the force loops (rows, wall contacts and kick of a chunk
     /// in turn; Performance.md, "One pass over a wide bed"): 512 measured best of 128, 512, 2048.
-    static constexpr std::uint32_t defaultSerialChunk = 512;
-    /// Sets the chunk of the one-thread force loop: a positive multiple of wallSumBlock, else
+    static constexpr std::uint32_t defaultForceChunk = 512;
+    /// Sets the chunk of the force loops: a positive multiple of wallSumBlock, else
     /// std::invalid_argument. The chunk changes no bit of the trajectory, only what stays cached.
-    void setSerialChunk(std::uint32_t particles);
+    void setForceChunk(std::uint32_t particles);
     /// The skin as a fraction of the largest particle diameter, used unless setSkin gave one in
     /// metres (default defaultSkinFraction). A thinner skin gives shorter lists and more rebuilds;
     /// the trajectory is the same bit for bit (sortParticlesByCell numbers the particles by cells
@@ -201,7 +201,7 @@ private:
                       std::vector<StoredSpring>& carried);
 
     unsigned threads_ = 1;
-    std::uint32_t serialChunk_ = defaultSerialChunk;
+    std::uint32_t forceChunk_ = defaultForceChunk;
     // Buffers of the parallel force loops, sized at each rebuild: each pair's force on i and the
     // torques on i and j, and for each particle the pairs in which it is the partner j.
     std::vector<Vec3> pairForce_;

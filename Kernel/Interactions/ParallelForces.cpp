@@ -267,11 +267,6 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             force[p] = sum;
             torque[p] = torqueSum;
         }
-        for (std::int64_t row = incomingEnd; row < end; ++row) {
-            const auto p = static_cast<std::uint32_t>(row);
-            force[p] = particles.mass[p] * gravity;
-            torque[p].setZero();
-        }
 
         // 2b. The rows in order. A buffered crossing pair takes a slot too, so that the block adds
         // everything to i in row order; its results are copied in after the block is evaluated.
@@ -311,59 +306,72 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             }
             waited = wallClockSeconds() - waitStart;
         };
+        // In chunks, as on one thread (InteractionHandler.cpp): a chunk's rows, then its wall
+        // contacts and its kick. The rows from incomingEnd on get gravity just ahead of the rows
+        // that can reach them (partners in later ranges are buffered, not added here).
         block.count = 0;
-        for (std::int64_t index = begin; index < end; ++index) {
-            if (index == waitRow) {
-                waitForLaterRanges();
+        std::int64_t withGravity = incomingEnd;
+        for (std::int64_t chunkBegin = begin; chunkBegin < end; chunkBegin += forceChunk_) {
+            const std::int64_t chunkEnd = std::min<std::int64_t>(end, chunkBegin + forceChunk_);
+            for (const std::int64_t reached = std::min(end, chunkEnd + reach); withGravity < reached;
+                 ++withGravity) {
+                const auto p = static_cast<std::uint32_t>(withGravity);
+                force[p] = particles.mass[p] * gravity;
+                torque[p].setZero();
             }
-            const auto i = static_cast<std::uint32_t>(index);
-            const Vec3 xi = position[i];
-            const RowParticle row(particles, i);
-            for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
-                const std::uint32_t j = partner[e];
-                if (j >= end) {
-                    if (pairTouching[e]) {
-                        // Any inputs will do for this slot's lanes: its results are replaced.
-                        stagePair(block, i, j, e, Vec3(1, 0, 0), 1.0, 2.0);
-                        block.law.laws[block.count] =
-                            &species.pairLaw(particles.species[i], particles.species[j]);
-                        block.updatesPartner[block.count] = 0;
-                        bufferedSlots[bufferedCount++] = block.count++;
-                        if (block.full()) {
-                            addBlock();
+            for (std::int64_t index = chunkBegin; index < chunkEnd; ++index) {
+                if (index == waitRow) {
+                    waitForLaterRanges();
+                }
+                const auto i = static_cast<std::uint32_t>(index);
+                const Vec3 xi = position[i];
+                const RowParticle row(particles, i);
+                for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
+                    const std::uint32_t j = partner[e];
+                    if (j >= end) {
+                        if (pairTouching[e]) {
+                            // Any inputs will do for this slot's lanes: its results are replaced.
+                            stagePair(block, i, j, e, Vec3(1, 0, 0), 1.0, 2.0);
+                            block.law.laws[block.count] =
+                                &species.pairLaw(particles.species[i], particles.species[j]);
+                            block.updatesPartner[block.count] = 0;
+                            bufferedSlots[bufferedCount++] = block.count++;
+                            if (block.full()) {
+                                addBlock();
+                            }
                         }
+                        continue;
                     }
-                    continue;
-                }
-                const Vec3 separation = xi - position[j];
-                const double distanceSquared = separation.squaredNorm();
-                const double radiusSum = row.radius + radius[j];
-                if (distanceSquared >= radiusSum * radiusSum) {
-                    if constexpr (Friction) {
-                        spring[e].setZero();
+                    const Vec3 separation = xi - position[j];
+                    const double distanceSquared = separation.squaredNorm();
+                    const double radiusSum = row.radius + radius[j];
+                    if (distanceSquared >= radiusSum * radiusSum) {
+                        if constexpr (Friction) {
+                            spring[e].setZero();
+                        }
+                        continue;
                     }
-                    continue;
+                    block.updatesPartner[block.count] = 1;
+                    appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
+                                         radiusSum, spring[e]);
+                    if (block.full()) {
+                        addBlock();
+                    }
                 }
-                block.updatesPartner[block.count] = 1;
-                appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
-                                     radiusSum, spring[e]);
-                if (block.full()) {
-                    addBlock();
-                }
+            }
+            addBlock();
+
+            // 2c. The chunk's wall contacts, wall by wall. Its forces are then final: no other
+            // thread and no later row adds to them any more.
+            computeWallForcesOfRange<Friction>(particles, walls, species, timeStep,
+                                               static_cast<std::uint32_t>(chunkBegin),
+                                               static_cast<std::uint32_t>(chunkEnd), scratch_[team].walls);
+            if (afterForces) {
+                afterForces(static_cast<std::size_t>(chunkBegin), static_cast<std::size_t>(chunkEnd));
             }
         }
         if (waitRow == end) {
             waitForLaterRanges(); // an empty range
-        }
-        addBlock();
-
-        // 2c. This range's wall contacts, wall by wall.
-        computeWallForcesOfRange<Friction>(particles, walls, species, timeStep,
-                                           static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(end),
-                                           scratch_[team].walls);
-        // This range's forces are final: no other thread adds to them any more.
-        if (afterForces) {
-            afterForces(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
         }
         balancer_.record(team, wallClockSeconds() - workStart - waited);
     }

@@ -13,7 +13,7 @@
 /// steps into --scratch), `cg<N>` (a coarse-grained vertical stress profile every N steps) or
 /// `threads<N>` (the bed on N threads, whatever --threads says) or `skin<F>` (a Verlet skin of F
 /// times the largest diameter instead of 0.1; `--compare skin0.1,skin0.05` with `--wall-velocity`
-/// measures the trade of list length against rebuilds) or `chunk<N>` (the one-thread force loop in
+/// measures the trade of list length against rebuilds) or `chunk<N>` (the force loops in
 /// chunks of N particles, a multiple of 64, instead of 512). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
@@ -73,11 +73,11 @@ struct BenchmarkSettings {
 struct Variant {
     std::string name;
     bool friction = true;
-    std::uint64_t vtkEvery = 0;    ///< steps between VTK frames; 0 = none
-    std::uint64_t cgEvery = 0;     ///< steps between CG profiles; 0 = none
-    unsigned threads = 0;          ///< threads of the force loops; 0 = --threads
-    double skinFraction = 0.0;     ///< Verlet skin / largest diameter; 0 = the default
-    std::uint32_t serialChunk = 0; ///< particles per chunk of the one-thread force loop; 0 = the default
+    std::uint64_t vtkEvery = 0;   ///< steps between VTK frames; 0 = none
+    std::uint64_t cgEvery = 0;    ///< steps between CG profiles; 0 = none
+    unsigned threads = 0;         ///< threads of the force loops; 0 = --threads
+    double skinFraction = 0.0;    ///< Verlet skin / largest diameter; 0 = the default
+    std::uint32_t forceChunk = 0; ///< particles per chunk of the force loops; 0 = the default
 };
 
 Variant parseVariant(const std::string& name) {
@@ -120,8 +120,8 @@ Variant parseVariant(const std::string& name) {
     } else if (name.rfind("skin", 0) == 0) {
         variant.skinFraction = numberAfter(4, 1e-6, 1.0, "the skin fraction");
     } else if (name.rfind("chunk", 0) == 0) {
-        variant.serialChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
-        if (variant.serialChunk % wallSumBlock != 0) {
+        variant.forceChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
+        if (variant.forceChunk % wallSumBlock != 0) {
             throw std::invalid_argument("variant '" + name + "': the chunk must be a multiple of " +
                                         std::to_string(wallSumBlock) + " particles");
         }
@@ -316,8 +316,8 @@ int main(int argc, char** argv) {
         "write the settled bed as a LAMMPS data file and exit")(
         "compare", po::value(&settings.compare)->default_value(settings.compare),
         "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps), "
-        "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter), chunk<N> (one-thread force "
-        "loop in chunks of N particles, a multiple of 64)")(
+        "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter), chunk<N> (force "
+        "loops in chunks of N particles, a multiple of 64)")(
         "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
         "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
@@ -428,8 +428,8 @@ int main(int argc, char** argv) {
         if (variant.skinFraction > 0.0) {
             copy.interactions().setSkinFraction(variant.skinFraction); // before the lists are built
         }
-        if (variant.serialChunk > 0) {
-            copy.interactions().setSerialChunk(variant.serialChunk);
+        if (variant.forceChunk > 0) {
+            copy.interactions().setForceChunk(variant.forceChunk);
         }
         applyRestart(restart, copy);
         if (settings.sortInterval > 0) {

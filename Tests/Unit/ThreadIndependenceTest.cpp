@@ -1,7 +1,7 @@
 // Results do not depend on the thread count: the same frictional scene (poured grains, walls, one
 // of them moving) run with 1 and 2 threads gives the same trajectory bit for bit. Nor on the
 // Verlet skin, which changes only how many non-touching pairs the lists hold and how often they
-// are rebuilt (SkinIndependence below), nor on the chunks of the one-thread force loop
+// are rebuilt (SkinIndependence below), nor on the chunks of the force loops
 // (ChunkIndependence).
 
 #include "DPMBase.h"
@@ -254,30 +254,33 @@ TEST(SkinIndependence, ANonPositiveOrNonFiniteSkinIsRefused) {
     EXPECT_DOUBLE_EQ(handler.skinFraction(), 0.05);
 }
 
-TEST(ChunkIndependence, AnyChunkOfTheOneThreadLoopGivesTheSameBits) {
-    // One thread computes a chunk's rows, wall contacts and kick before the next chunk's. Each
+TEST(ChunkIndependence, AnyChunkOfTheForceLoopsGivesTheSameBits) {
+    // Each thread computes a chunk's rows, wall contacts and kick before the next chunk's. Each
     // particle's sum keeps its order whatever the chunk, and a chunk's forces are final once its
     // rows are done, so chunks of 64 (seven of them for 400 grains, most wall contacts in another
-    // chunk than their pairs) and 192 must give the default's (one chunk) and two threads' bits.
-    Pour standard(1), chunksOf64(1), chunksOf192(1), two(2);
-    chunksOf64.interactions().setSerialChunk(64);
-    chunksOf192.interactions().setSerialChunk(192);
+    // chunk than their pairs) and 192 must give the default's bits (one chunk), on one thread and
+    // on two (whose chunks of 64 are kicked while the other thread still reads the rows below it).
+    Pour standard(1), chunksOf64(1), chunksOf192(1), two(2), twoInChunksOf64(2);
+    chunksOf64.interactions().setForceChunk(64);
+    chunksOf192.interactions().setForceChunk(192);
+    twoInChunksOf64.interactions().setForceChunk(64);
     for (int step = 0; step < 4000; ++step) {
         standard.timeStep();
         chunksOf64.timeStep();
         chunksOf192.timeStep();
         two.timeStep();
+        twoInChunksOf64.timeStep();
     }
     EXPECT_GT(standard.contactStatistics().particleContacts, 100u);
     EXPECT_GT(standard.contactStatistics().wallContacts, 20u);
-    for (const Pour* other : {&chunksOf64, &chunksOf192, &two}) {
+    for (const Pour* other : {&chunksOf64, &chunksOf192, &two, &twoInChunksOf64}) {
         expectSameState(standard, *other);
     }
 }
 
 TEST(ChunkIndependence, AChunkThatIsNotAMultipleOfTheWallSumBlockIsRefused) {
     InteractionHandler handler;
-    EXPECT_THROW(handler.setSerialChunk(0), std::invalid_argument);
-    EXPECT_THROW(handler.setSerialChunk(100), std::invalid_argument);
-    EXPECT_NO_THROW(handler.setSerialChunk(128));
+    EXPECT_THROW(handler.setForceChunk(0), std::invalid_argument);
+    EXPECT_THROW(handler.setForceChunk(100), std::invalid_argument);
+    EXPECT_NO_THROW(handler.setForceChunk(128));
 }
