@@ -8,7 +8,14 @@
 /// of the peak resident set while building and running that case, over N).
 ///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
-///     [--sort-interval N]
+///     [--sort-interval N] [--interleave]
+///
+/// The machine's speed drifts by tens of per cent between minutes, and a size's repeats run
+/// within the same minute or two: `--interleave` keeps every size in memory and runs one repeat of
+/// each size in turn, so that all sizes share the drift. It then also prints each size's cost
+/// relative to the round's median over the sizes (median over the rounds), and the flatness: the
+/// largest and smallest of those relative costs. (Memory is then the growth while building and
+/// warming up the size, before the timed rounds.)
 
 #include "DPMBase.h"
 #include "IO/RestartFile.h"
@@ -21,6 +28,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <vector>
@@ -101,6 +109,94 @@ std::vector<std::size_t> parseList(const std::string& text) {
     return values;
 }
 
+/// One size of the scaling run: its bed and what was measured on it.
+struct SizeCase {
+    std::unique_ptr<TiledBed> bed;
+    double n = 0.0;                 ///< particles
+    double bytesPerParticle = 0.0;  ///< growth of the peak resident set over n
+    std::size_t rebuildsBefore = 0; ///< list rebuilds before the timed steps
+    std::vector<double> rates;      ///< particle-timesteps per second of each repeat, in order
+};
+
+/// Builds the bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
+/// runs the untimed warm-up steps.
+SizeCase prepareSize(const RestartData& bed, std::size_t copies, unsigned threads, std::uint64_t sortInterval,
+                     std::size_t warmup) {
+    SizeCase size;
+    size.bed =
+        std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, threads);
+    TiledBed& tiled = *size.bed;
+    tiled.initialize();
+    if (sortInterval > 0) {
+        tiled.setSortInterval(sortInterval);
+        tiled.interactions().sortParticlesByCell(tiled.particles());
+    }
+    for (std::size_t s = 0; s < warmup; ++s) {
+        tiled.timeStep();
+    }
+    size.n = static_cast<double>(tiled.particles().size());
+    size.rebuildsBefore = tiled.interactions().rebuildCount();
+    return size;
+}
+
+/// Times one repeat of `steps` steps.
+void timeRepeat(SizeCase& size, std::size_t steps) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t s = 0; s < steps; ++s) {
+        size.bed->timeStep();
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    size.rates.push_back(size.n * static_cast<double>(steps) / seconds);
+}
+
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+}
+
+/// One line of the table (see the header printed by main).
+void printSize(const SizeCase& size) {
+    TiledBed& tiled = *size.bed;
+    const double n = size.n;
+    const ContactStatistics contacts = tiled.contactStatistics();
+    const double contactsPerParticle =
+        static_cast<double>(contacts.particleContacts + contacts.wallContacts) / n;
+    const double listPairsPerParticle = static_cast<double>(tiled.interactions().pairList().size()) / n;
+    const double middle = median(size.rates);
+    std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu\n", n, middle,
+                *std::min_element(size.rates.begin(), size.rates.end()),
+                *std::max_element(size.rates.begin(), size.rates.end()), 1e9 / middle, size.bytesPerParticle,
+                contactsPerParticle, tiled.particles().kineticEnergy() / n, listPairsPerParticle,
+                tiled.interactions().rebuildCount() - size.rebuildsBefore);
+}
+
+/// Each size's cost relative to its round's median over the sizes (median over the rounds), and
+/// the spread of those: the flatness that the machine's drift between rounds does not disturb.
+void printFlatness(const std::vector<SizeCase>& all, std::size_t rounds) {
+    std::vector<std::vector<double>> relative(all.size());
+    for (std::size_t r = 0; r < rounds; ++r) {
+        std::vector<double> costs;
+        for (const SizeCase& size : all) {
+            costs.push_back(1.0 / size.rates[r]);
+        }
+        const double roundMedian = median(costs);
+        for (std::size_t k = 0; k < all.size(); ++k) {
+            relative[k].push_back(costs[k] / roundMedian);
+        }
+    }
+    std::printf("cost relative to the round's median over the sizes (median of %zu rounds):\n", rounds);
+    double lowest = 1e300;
+    double highest = 0.0;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        const double value = median(relative[k]);
+        lowest = std::min(lowest, value);
+        highest = std::max(highest, value);
+        std::printf("%10.0f %8.3f\n", all[k].n, value);
+    }
+    std::printf("flatness: relative cost from %.3f to %.3f (largest / smallest %.2f)\n", lowest, highest,
+                highest / lowest);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -112,6 +208,7 @@ int main(int argc, char** argv) {
     std::size_t warmup = 200;
     unsigned threads = 1;
     std::uint64_t sortInterval = 0;
+    bool interleave = false;
     po::options_description options("scaling-benchmark options");
     options.add_options()("help", "show this help")("bed", po::value(&bedFile)->default_value(bedFile),
                                                     "settled bed written by settled-bed-benchmark")(
@@ -123,7 +220,9 @@ int main(int argc, char** argv) {
                                   "untimed steps before timing (the seams settle)")(
         "threads", po::value(&threads)->default_value(threads), "threads of the force loops")(
         "sort-interval", po::value(&sortInterval)->default_value(sortInterval),
-        "renumber the particles by cell before timing and every this many steps (0: never)");
+        "renumber the particles by cell before timing and every this many steps (0: never)")(
+        "interleave", po::bool_switch(&interleave),
+        "keep all sizes in memory and run one repeat of each in turn (all share the machine's drift)");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -139,44 +238,36 @@ int main(int argc, char** argv) {
         // the timed steps.
         std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s\n", "N", "pts/s median", "min", "max",
                     "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds");
-        for (std::size_t copies : parseList(copiesText)) {
-            const double memoryBefore = peakResidentBytes();
-            TiledBed tiled(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, threads);
-            tiled.initialize();
-            if (sortInterval > 0) {
-                tiled.setSortInterval(sortInterval);
-                tiled.interactions().sortParticlesByCell(tiled.particles());
-            }
-            for (std::size_t s = 0; s < warmup; ++s) {
-                tiled.timeStep();
-            }
-            std::vector<double> rates;
-            const std::size_t rebuildsBefore = tiled.interactions().rebuildCount();
-            const auto n = static_cast<double>(tiled.particles().size());
-            for (std::size_t r = 0; r < repeats; ++r) {
-                const auto start = std::chrono::steady_clock::now();
-                for (std::size_t s = 0; s < steps; ++s) {
-                    tiled.timeStep();
+        const std::vector<std::size_t> sizes = parseList(copiesText);
+        if (!interleave) {
+            for (std::size_t copies : sizes) {
+                const double memoryBefore = peakResidentBytes();
+                SizeCase size = prepareSize(bed, copies, threads, sortInterval, warmup);
+                for (std::size_t r = 0; r < repeats; ++r) {
+                    timeRepeat(size, steps);
                 }
-                const double seconds =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                rates.push_back(n * static_cast<double>(steps) / seconds);
+                // The peak only grows; a case smaller than an earlier one shows 0 (run sizes in
+                // increasing order).
+                size.bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / size.n;
+                printSize(size);
             }
-            std::sort(rates.begin(), rates.end());
-            const double median = rates[rates.size() / 2];
-            // The peak only grows; a case smaller than an earlier one shows 0 (run sizes in increasing
-            // order).
-            const double bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / n;
-            const ContactStatistics contacts = tiled.contactStatistics();
-            const double contactsPerParticle =
-                static_cast<double>(contacts.particleContacts + contacts.wallContacts) / n;
-            const double listPairsPerParticle =
-                static_cast<double>(tiled.interactions().pairList().size()) / n;
-            std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu\n", n, median,
-                        rates.front(), rates.back(), 1e9 / median, bytesPerParticle, contactsPerParticle,
-                        tiled.particles().kineticEnergy() / n, listPairsPerParticle,
-                        tiled.interactions().rebuildCount() - rebuildsBefore);
+            return 0;
         }
+        std::vector<SizeCase> all;
+        for (std::size_t copies : sizes) {
+            const double memoryBefore = peakResidentBytes();
+            all.push_back(prepareSize(bed, copies, threads, sortInterval, warmup));
+            all.back().bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / all.back().n;
+        }
+        for (std::size_t r = 0; r < repeats; ++r) {
+            for (SizeCase& size : all) {
+                timeRepeat(size, steps);
+            }
+        }
+        for (const SizeCase& size : all) {
+            printSize(size);
+        }
+        printFlatness(all, repeats);
     } catch (const std::exception& error) {
         std::cerr << "error: " << error.what() << "\n";
         return 2;
