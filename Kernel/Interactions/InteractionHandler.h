@@ -56,8 +56,9 @@ public:
     /// The skin fraction the lists use unless told otherwise.
     static constexpr double defaultSkinFraction = 0.1;
     /// Particles per chunk of the force loops (rows, wall contacts and kick of a chunk
-    /// in turn; Performance.md, "One pass over a wide bed"): 512 measured best of 128, 512, 2048.
-    static constexpr std::uint32_t defaultForceChunk = 512;
+    /// in turn; Performance.md, "One pass over a wide bed"): 2048 was as fast as 512 on the wide
+    /// beds and 1.5-2.5 % faster on the paper's, whose data fit the cache whole.
+    static constexpr std::uint32_t defaultForceChunk = 2048;
     /// Sets the chunk of the force loops: a positive multiple of wallSumBlock, else
     /// std::invalid_argument. The chunk changes no bit of the trajectory, only what stays cached.
     void setForceChunk(std::uint32_t particles);

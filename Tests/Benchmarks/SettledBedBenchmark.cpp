@@ -14,7 +14,7 @@
 /// `threads<N>` (the bed on N threads, whatever --threads says) or `skin<F>` (a Verlet skin of F
 /// times the largest diameter instead of 0.1; `--compare skin0.1,skin0.05` with `--wall-velocity`
 /// measures the trade of list length against rebuilds) or `chunk<N>` (the force loops in
-/// chunks of N particles, a multiple of 64, instead of 512). Besides each variant's median, it
+/// chunks of N particles, a multiple of 64, instead of 2048). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
 /// (`--compare threads1,threads2` measures what a second thread gives).
