@@ -279,16 +279,6 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
     computeForces(particles, walls, species, gravity, timeStep, afterForces);
 }
 
-// The serial force loops. Each particle's force is the sum, in this order, of m g, its contacts as
-// the partner j of lower-numbered particles, its own row of partners, then its wall contacts; the
-// parallel loops (ParallelForces.cpp) add the same terms in the same order.
-//
-// One thread walks the particles in chunks: a chunk's rows, then its wall contacts, then its
-// kick (afterForces), while the chunk's particles are still in the cache. Once a chunk's rows are
-// done its forces are final, since a row adds only to its own particle and to higher-numbered
-// partners. Gravity is set just ahead of the rows, up to the list's longest reach beyond the
-// chunk. A wide bed no longer streams its particles from memory once for the pairs, once per wall
-// and once for the kick (Performance.md, "One pass over a wide bed").
 static_assert(InteractionHandler::defaultForceChunk % wallSumBlock == 0,
               "a chunk's wall contacts fill whole blocks of the wall sums");
 
@@ -301,6 +291,16 @@ void InteractionHandler::setForceChunk(std::uint32_t particles) {
     forceChunk_ = particles;
 }
 
+// The serial force loops. Each particle's force is the sum, in this order, of m g, its contacts as
+// the partner j of lower-numbered particles, its own row of partners, then its wall contacts; the
+// parallel loops (ParallelForces.cpp) add the same terms in the same order.
+//
+// One thread walks the particles in chunks: a chunk's rows, then its wall contacts, then its
+// kick (afterForces), while the chunk's particles are still in the cache. Once a chunk's rows are
+// done its forces are final, since a row adds only to its own particle and to higher-numbered
+// partners. Gravity is set just ahead of the rows, up to the list's longest reach beyond the
+// chunk. A wide bed no longer streams its particles from memory once for the pairs, once per wall
+// and once for the kick (Performance.md, "One pass over a wide bed").
 template <bool Friction>
 void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallHandler& walls,
                                                const SpeciesHandler& species, const Vec3& gravity,
