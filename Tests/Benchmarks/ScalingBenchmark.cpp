@@ -8,7 +8,7 @@
 /// of the peak resident set while building and running that case, over N).
 ///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
-///     [--sort-interval N] [--interleave]
+///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
 ///
 /// The machine's speed drifts by tens of per cent between minutes, and a size's repeats run
 /// within the same minute or two: `--interleave` keeps every size in memory and runs one repeat of
@@ -16,6 +16,13 @@
 /// relative to the round's median over the sizes (median over the rounds), and the flatness: the
 /// largest and smallest of those relative costs. (Memory is then the growth while building and
 /// warming up the size, before the timed rounds.)
+///
+/// `--layout separate` makes size K of K separate simulations of one bed each, stepped in turn
+/// (same memory, same work), bed k turned by the k-th of the square's eight symmetries, so that
+/// no two of the first eight walk their lists in the same order of touching and missing pairs;
+/// `separate-same` makes all K the same bed. The two differ only in how many distinct sequences
+/// of branch outcomes a round of steps presents to the processor's branch predictor: this tells
+/// a cost of memory from one of mispredicted branches.
 
 #include "DPMBase.h"
 #include "IO/RestartFile.h"
@@ -31,6 +38,8 @@
 #include <memory>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace po = boost::program_options;
@@ -45,9 +54,35 @@ double peakResidentBytes() {
     return static_cast<double>(usage.ru_maxrss) * 1024.0;
 }
 
+/// Turns a grain of a w x w box (about the box's vertical axis) by one of the square's eight
+/// symmetries: `symmetry` % 4 quarter turns, then a mirror x -> -x if `symmetry` >= 4. The
+/// angular velocity is a pseudovector: a mirror flips its components in the mirror plane.
+void applySquareSymmetry(unsigned symmetry, double w, Vec3& x, Vec3& v, Vec3& omega) {
+    const double centre = 0.5 * w;
+    auto quarterTurn = [](Vec3& a) { a = Vec3(-a.y(), a.x(), a.z()); };
+    x.x() -= centre;
+    x.y() -= centre;
+    for (unsigned turn = 0; turn < symmetry % 4; ++turn) {
+        quarterTurn(x);
+        quarterTurn(v);
+        quarterTurn(omega);
+    }
+    if (symmetry >= 4) {
+        x.x() = -x.x();
+        v.x() = -v.x();
+        omega.y() = -omega.y();
+        omega.z() = -omega.z();
+    }
+    x.x() += centre;
+    x.y() += centre;
+}
+
 class TiledBed : public DPMBase {
 public:
-    TiledBed(const RestartData& bed, std::size_t copies, std::size_t keepLowest, unsigned threads) {
+    /// `symmetry` (0-7) turns the bed about its box's axis by symmetry % 4 quarter turns, then
+    /// mirrors it (x -> -x) if symmetry >= 4, before it is copied.
+    TiledBed(const RestartData& bed, std::size_t copies, std::size_t keepLowest, unsigned threads,
+             unsigned symmetry = 0) {
         LinearViscoelasticFrictionLaw::Parameters law;
         law.contactTime = 1e-4;
         law.restitution = 0.8;
@@ -85,6 +120,7 @@ public:
                 Vec3 x = bed.particles.position[i];
                 Vec3 v = bed.particles.velocity[i];
                 Vec3 omega = bed.particles.angularVelocity[i];
+                applySquareSymmetry(symmetry, w, x, v, omega);
                 if (mirrored) {
                     x.x() = -x.x();
                     v.x() = -v.x();
@@ -109,41 +145,70 @@ std::vector<std::size_t> parseList(const std::string& text) {
     return values;
 }
 
-/// One size of the scaling run: its bed and what was measured on it.
+/// How a size of K bed copies is laid out (see the file comment).
+enum class Layout { tiled, separate, separateSame };
+
+/// One size of the scaling run: its bed (or beds) and what was measured on it.
 struct SizeCase {
-    std::unique_ptr<TiledBed> bed;
-    double n = 0.0;                 ///< particles
-    double bytesPerParticle = 0.0;  ///< growth of the peak resident set over n
-    std::size_t rebuildsBefore = 0; ///< list rebuilds before the timed steps
-    std::vector<double> rates;      ///< particle-timesteps per second of each repeat, in order
+    std::vector<std::unique_ptr<TiledBed>> beds; ///< one tiled bed, or K separate ones
+    double n = 0.0;                              ///< particles, over all beds
+    double bytesPerParticle = 0.0;               ///< growth of the peak resident set over n
+    std::size_t rebuildsBefore = 0;              ///< list rebuilds before the timed steps
+    std::vector<double> rates;                   ///< particle-timesteps per second of each repeat, in order
+
+    /// The list rebuilds so far, over all beds.
+    std::size_t rebuilds() const {
+        std::size_t count = 0;
+        for (const auto& bed : beds) {
+            count += bed->interactions().rebuildCount();
+        }
+        return count;
+    }
 };
 
-/// Builds the bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
+/// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
 /// runs the untimed warm-up steps.
-SizeCase prepareSize(const RestartData& bed, std::size_t copies, unsigned threads, std::uint64_t sortInterval,
-                     std::size_t warmup) {
-    SizeCase size;
-    size.bed =
-        std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, threads);
-    TiledBed& tiled = *size.bed;
-    tiled.initialize();
+std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies, unsigned threads,
+                                     std::uint64_t sortInterval, std::size_t warmup, unsigned symmetry) {
+    auto tiled = std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0,
+                                            threads, symmetry);
+    tiled->initialize();
     if (sortInterval > 0) {
-        tiled.setSortInterval(sortInterval);
-        tiled.interactions().sortParticlesByCell(tiled.particles());
+        tiled->setSortInterval(sortInterval);
+        tiled->interactions().sortParticlesByCell(tiled->particles());
     }
     for (std::size_t s = 0; s < warmup; ++s) {
-        tiled.timeStep();
+        tiled->timeStep();
     }
-    size.n = static_cast<double>(tiled.particles().size());
-    size.rebuildsBefore = tiled.interactions().rebuildCount();
+    return tiled;
+}
+
+/// Builds a size: one bed of `copies` copies, or (separate layouts) `copies` beds of one.
+SizeCase prepareSize(const RestartData& bed, std::size_t copies, unsigned threads, std::uint64_t sortInterval,
+                     std::size_t warmup, Layout layout) {
+    SizeCase size;
+    if (layout == Layout::tiled || copies <= 1) {
+        size.beds.push_back(prepareBed(bed, copies, threads, sortInterval, warmup, 0));
+    } else {
+        for (std::size_t k = 0; k < copies; ++k) {
+            const unsigned symmetry = layout == Layout::separate ? static_cast<unsigned>(k % 8) : 0;
+            size.beds.push_back(prepareBed(bed, 1, threads, sortInterval, warmup, symmetry));
+        }
+    }
+    for (const auto& tiled : size.beds) {
+        size.n += static_cast<double>(tiled->particles().size());
+    }
+    size.rebuildsBefore = size.rebuilds();
     return size;
 }
 
-/// Times one repeat of `steps` steps.
+/// Times one repeat of `steps` steps (of every bed of the size, in turn).
 void timeRepeat(SizeCase& size, std::size_t steps) {
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t s = 0; s < steps; ++s) {
-        size.bed->timeStep();
+        for (auto& tiled : size.beds) {
+            tiled->timeStep();
+        }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     size.rates.push_back(size.n * static_cast<double>(steps) / seconds);
@@ -156,18 +221,21 @@ double median(std::vector<double> values) {
 
 /// One line of the table (see the header printed by main).
 void printSize(const SizeCase& size) {
-    TiledBed& tiled = *size.bed;
     const double n = size.n;
-    const ContactStatistics contacts = tiled.contactStatistics();
-    const double contactsPerParticle =
-        static_cast<double>(contacts.particleContacts + contacts.wallContacts) / n;
-    const double listPairsPerParticle = static_cast<double>(tiled.interactions().pairList().size()) / n;
+    double contacts = 0.0;
+    double kineticEnergy = 0.0;
+    double listPairs = 0.0;
+    for (const auto& tiled : size.beds) {
+        const ContactStatistics statistics = tiled->contactStatistics();
+        contacts += static_cast<double>(statistics.particleContacts + statistics.wallContacts);
+        kineticEnergy += tiled->particles().kineticEnergy();
+        listPairs += static_cast<double>(tiled->interactions().pairList().size());
+    }
     const double middle = median(size.rates);
     std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu\n", n, middle,
                 *std::min_element(size.rates.begin(), size.rates.end()),
                 *std::max_element(size.rates.begin(), size.rates.end()), 1e9 / middle, size.bytesPerParticle,
-                contactsPerParticle, tiled.particles().kineticEnergy() / n, listPairsPerParticle,
-                tiled.interactions().rebuildCount() - size.rebuildsBefore);
+                contacts / n, kineticEnergy / n, listPairs / n, size.rebuilds() - size.rebuildsBefore);
 }
 
 /// Each size's cost relative to its round's median over the sizes (median over the rounds), and
@@ -209,6 +277,7 @@ int main(int argc, char** argv) {
     unsigned threads = 1;
     std::uint64_t sortInterval = 0;
     bool interleave = false;
+    std::string layoutName = "tiled";
     po::options_description options("scaling-benchmark options");
     options.add_options()("help", "show this help")("bed", po::value(&bedFile)->default_value(bedFile),
                                                     "settled bed written by settled-bed-benchmark")(
@@ -222,7 +291,10 @@ int main(int argc, char** argv) {
         "sort-interval", po::value(&sortInterval)->default_value(sortInterval),
         "renumber the particles by cell before timing and every this many steps (0: never)")(
         "interleave", po::bool_switch(&interleave),
-        "keep all sizes in memory and run one repeat of each in turn (all share the machine's drift)");
+        "keep all sizes in memory and run one repeat of each in turn (all share the machine's drift)")(
+        "layout", po::value(&layoutName)->default_value(layoutName),
+        "tiled (one bed of K copies), separate (K beds, turned by the square's symmetries) or separate-same "
+        "(K identical beds)");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -230,6 +302,15 @@ int main(int argc, char** argv) {
         if (arguments.count("help")) {
             std::cout << options << "\n";
             return 0;
+        }
+        Layout layout = Layout::tiled;
+        if (layoutName == "separate") {
+            layout = Layout::separate;
+        } else if (layoutName == "separate-same") {
+            layout = Layout::separateSame;
+        } else if (layoutName != "tiled") {
+            throw std::invalid_argument("--layout must be tiled, separate or separate-same, not '" +
+                                        layoutName + "'");
         }
         const RestartData bed = readRestartFile(bedFile);
         // The last four columns tell how much of the bed is at rest and what the force loop walks:
@@ -242,7 +323,7 @@ int main(int argc, char** argv) {
         if (!interleave) {
             for (std::size_t copies : sizes) {
                 const double memoryBefore = peakResidentBytes();
-                SizeCase size = prepareSize(bed, copies, threads, sortInterval, warmup);
+                SizeCase size = prepareSize(bed, copies, threads, sortInterval, warmup, layout);
                 for (std::size_t r = 0; r < repeats; ++r) {
                     timeRepeat(size, steps);
                 }
@@ -256,7 +337,7 @@ int main(int argc, char** argv) {
         std::vector<SizeCase> all;
         for (std::size_t copies : sizes) {
             const double memoryBefore = peakResidentBytes();
-            all.push_back(prepareSize(bed, copies, threads, sortInterval, warmup));
+            all.push_back(prepareSize(bed, copies, threads, sortInterval, warmup, layout));
             all.back().bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / all.back().n;
         }
         for (std::size_t r = 0; r < repeats; ++r) {
