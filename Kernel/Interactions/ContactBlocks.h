@@ -17,6 +17,7 @@
 #include "Species/SpeciesHandler.h"
 #include "Walls/InfiniteWall.h"
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 
@@ -243,6 +244,79 @@ template <bool Friction, bool SomePartnersElsewhere = false>
         force[i] = forceOnI;
         if constexpr (Friction) {
             torque[i] = torqueOnI;
+        }
+    }
+    b.count = 0;
+}
+
+/// `value` if `keep`, else +0.0, by a bit mask: a select on a flag the branch predictor cannot
+/// guess is otherwise often compiled as a jump.
+[[gnu::always_inline]] inline double keptOrZero(bool keep, double value) {
+    const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(keep);
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(value) & mask);
+}
+
+/// `spring` if `keep`, else zero, without a branch.
+[[gnu::always_inline]] inline Vec3 keptOrZero(bool keep, const Vec3& spring) {
+    return Vec3(keptOrZero(keep, spring.x()), keptOrZero(keep, spring.y()), keptOrZero(keep, spring.z()));
+}
+
+/// Fills in the inputs of the block's staged pairs (stagePair set their indices and geometry):
+/// radii, masses, velocities, and with friction the angular velocities and the stored springs.
+template <bool Friction>
+inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particles,
+                             const SpeciesHandler& species, const Vec3* springs) {
+    const Vec3* const velocity = particles.velocity.data();
+    const Vec3* const angularVelocity = particles.angularVelocity.data();
+    const double* const radius = particles.radius.data();
+    const double* const inverseMass = particles.inverseMass.data();
+    const SpeciesIndex* const speciesOf = particles.species.data();
+    for (std::size_t k = 0; k < b.count; ++k) {
+        const std::uint32_t i = b.first[k];
+        const std::uint32_t j = b.second[k];
+        b.radiusI[k] = radius[i];
+        b.radiusJ[k] = radius[j];
+        b.inverseMassSum[k] = inverseMass[i] + inverseMass[j];
+        const Vec3& vi = velocity[i];
+        const Vec3& vj = velocity[j];
+        b.velocityDifferenceX[k] = vi.x() - vj.x();
+        b.velocityDifferenceY[k] = vi.y() - vj.y();
+        b.velocityDifferenceZ[k] = vi.z() - vj.z();
+        if constexpr (Friction) {
+            const Vec3& wi = angularVelocity[i];
+            const Vec3& wj = angularVelocity[j];
+            b.angularVelocityIX[k] = wi.x();
+            b.angularVelocityIY[k] = wi.y();
+            b.angularVelocityIZ[k] = wi.z();
+            b.angularVelocityJX[k] = wj.x();
+            b.angularVelocityJY[k] = wj.y();
+            b.angularVelocityJZ[k] = wj.z();
+            const Vec3& spring = springs[b.entry[k]];
+            b.springX[k] = spring.x();
+            b.springY[k] = spring.y();
+            b.springZ[k] = spring.z();
+        }
+        b.law.laws[k] = &species.pairLaw(speciesOf[i], speciesOf[j]);
+    }
+}
+
+/// addPairBlock contact by contact: the same sums in the same order, without keeping a row's sums
+/// in registers, so without a branch on where a row ends.
+template <bool Friction>
+[[gnu::always_inline]] inline void addPairBlockContactByContact(PairContactBlock& b,
+                                                                ParticleHandler& particles, Vec3* springs) {
+    Vec3* force = particles.force.data();
+    Vec3* torque = particles.torque.data();
+    for (std::size_t k = 0; k < b.count; ++k) {
+        const std::uint32_t i = b.first[k];
+        const std::uint32_t j = b.second[k];
+        const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
+        force[i] += f;
+        force[j] -= f;
+        if constexpr (Friction) {
+            torque[i] += Vec3(b.torqueIX[k], b.torqueIY[k], b.torqueIZ[k]);
+            torque[j] += Vec3(b.torqueJX[k], b.torqueJY[k], b.torqueJZ[k]);
+            springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
         }
     }
     b.count = 0;

@@ -19,6 +19,8 @@ struct PairList {
     std::vector<std::uint32_t> rowStart;
     /// The partner j of each entry.
     std::vector<std::uint32_t> partner;
+    /// The row i of each entry (the serial loop walks entries, not rows: no branch where a row ends).
+    std::vector<std::uint32_t> owner;
     /// Each entry's tangential spring.
     std::vector<Vec3> spring;
     /// The largest j - i of any entry: rows further than this below an index have no partner at

@@ -38,16 +38,6 @@ private:
     std::size_t next_ = 0;
 };
 
-/// Evaluates and adds a block of touching pairs (ContactBlocks.h), then empties it.
-template <bool Friction>
-void evaluatePairs(PairContactBlock& block, ParticleHandler& particles, double timeStep, Vec3* springs) {
-    if (block.count == 0) {
-        return;
-    }
-    evaluatePairBlock(block, Friction, timeStep);
-    addPairBlock<Friction>(block, particles, springs);
-}
-
 } // namespace
 
 void InteractionHandler::setSkinFraction(double fraction) {
@@ -187,6 +177,7 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
 
     pairs_.rowStart.assign(n + 1, 0);
     pairs_.partner.clear();
+    pairs_.owner.clear();
     pairs_.spring.clear();
     pairs_.longestReach = 0;
     SpringMerger merger(carried);
@@ -212,6 +203,7 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
             pairs_.spring.push_back(merger.take(static_cast<std::uint32_t>(i), pairs_.partner[e]));
         }
         pairs_.rowStart[i + 1] = static_cast<std::uint32_t>(pairs_.partner.size());
+        pairs_.owner.resize(pairs_.partner.size(), static_cast<std::uint32_t>(i));
     }
 }
 
@@ -332,41 +324,50 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
     }
 }
 
+// The pairs of the rows [begin, end), without a branch on the data: a settled bed presents the
+// same touching and open pairs every step, and the branch predictor learns that sequence for
+// some 2e4 branches (the paper's bed: 9581 list pairs), but not for a wider bed, whose touch
+// tests it then misses about half the time. So the loop walks the list's entries (no branch
+// where a row ends), stages every pair and keeps it by adding the touch test's outcome to the
+// block's count, clears the open ones' springs by a mask, then gathers the rest of the inputs of
+// the touching pairs only, and adds the forces contact by contact in list order, as before
+// (Performance.md, "Branches the predictor cannot learn").
 template <bool Friction>
 void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species,
                                                  double timeStep, std::uint32_t begin, std::uint32_t end) {
-    // Touching pairs are collected into blocks, evaluated by the vector kernel and added in list
-    // order (ContactBlocks.h); the others only have their springs cleared.
     PairContactBlock& block = scratch_.front().pairs;
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
     const Vec3* const position = particles.position.data();
     const double* const radius = particles.radius.data();
-    const std::uint32_t* const rowStart = pairs_.rowStart.data();
+    const std::uint32_t* const owner = pairs_.owner.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
-    for (std::uint32_t i = begin; i < end; ++i) {
-        const Vec3 xi = position[i];
-        const RowParticle row(particles, i);
-        for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
-            const std::uint32_t j = partner[e];
-            const Vec3 separation = xi - position[j];
-            const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[j];
-            if (distanceSquared >= radiusSum * radiusSum) {
-                if constexpr (Friction) {
-                    spring[e].setZero(); // an open contact forgets
-                }
-                continue;
-            }
-            appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared, radiusSum,
-                                 spring[e]);
-            if (block.full()) {
-                evaluatePairs<Friction>(block, particles, timeStep, spring);
-            }
+    auto evaluateBlock = [&] {
+        gatherPairInputs<Friction>(block, particles, species, spring);
+        evaluatePairBlock(block, Friction, timeStep);
+        addPairBlockContactByContact<Friction>(block, particles, spring);
+    };
+    const std::uint32_t last = pairs_.rowStart[end];
+    for (std::uint32_t e = pairs_.rowStart[begin]; e < last; ++e) {
+        const std::uint32_t i = owner[e];
+        const std::uint32_t j = partner[e];
+        const Vec3 separation = position[i] - position[j];
+        const double distanceSquared = separation.squaredNorm();
+        const double radiusSum = radius[i] + radius[j];
+        const bool touching = !(distanceSquared >= radiusSum * radiusSum);
+        stagePair(block, i, j, e, separation, distanceSquared, radiusSum);
+        if constexpr (Friction) {
+            spring[e] = keptOrZero(touching, spring[e]); // an open contact forgets
+        }
+        block.count += static_cast<std::size_t>(touching);
+        if (block.full()) {
+            evaluateBlock();
         }
     }
-    evaluatePairs<Friction>(block, particles, timeStep, spring);
+    if (block.count > 0) {
+        evaluateBlock();
+    }
 }
 
 // The wall contacts of the particles [begin, end), wall by wall (begin a multiple of
