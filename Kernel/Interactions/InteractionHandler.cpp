@@ -311,7 +311,7 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
             particles.force[withGravity] = particles.mass[withGravity] * gravity;
             particles.torque[withGravity].setZero();
         }
-        computePairForcesOfRows<Friction>(particles, species, timeStep, begin, end);
+        computePairForcesOfRows<Friction>(particles, species, timeStep, begin, end, scratch_.front().pairs);
         computeWallForcesOfRange<Friction>(particles, walls, species, timeStep, begin, end,
                                            scratch_.front().walls);
         if (afterForces) {
@@ -334,8 +334,8 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
 // (Performance.md, "Branches the predictor cannot learn").
 template <bool Friction>
 void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species,
-                                                 double timeStep, std::uint32_t begin, std::uint32_t end) {
-    PairContactBlock& block = scratch_.front().pairs;
+                                                 double timeStep, std::uint32_t begin, std::uint32_t end,
+                                                 PairContactBlock& block) {
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
     const Vec3* const position = particles.position.data();
@@ -405,6 +405,12 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
     }
 }
 
+template void InteractionHandler::computePairForcesOfRows<true>(ParticleHandler&, const SpeciesHandler&,
+                                                                double, std::uint32_t, std::uint32_t,
+                                                                PairContactBlock&);
+template void InteractionHandler::computePairForcesOfRows<false>(ParticleHandler&, const SpeciesHandler&,
+                                                                 double, std::uint32_t, std::uint32_t,
+                                                                 PairContactBlock&);
 template void InteractionHandler::computeWallForcesOfRange<true>(ParticleHandler&, const WallHandler&,
                                                                  const SpeciesHandler&, double, std::uint32_t,
                                                                  std::uint32_t, WallContactBlock&);

@@ -175,7 +175,7 @@ private:
                                const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces);
     template <bool Friction>
     void computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species, double timeStep,
-                                 std::uint32_t begin, std::uint32_t end);
+                                 std::uint32_t begin, std::uint32_t end, PairContactBlock& block);
     template <bool Friction>
     void computeWallForcesOfRange(ParticleHandler& particles, const WallHandler& walls,
                                   const SpeciesHandler& species, double timeStep, std::uint32_t begin,

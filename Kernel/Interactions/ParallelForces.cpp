@@ -319,7 +319,13 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 force[p] = particles.mass[p] * gravity;
                 torque[p].setZero();
             }
-            for (std::int64_t index = chunkBegin; index < chunkEnd; ++index) {
+            // The rows below waitRow have all their partners in this range: the serial loop's
+            // branch-free walk (InteractionHandler.cpp). The rest wait and buffer, below.
+            const std::int64_t plainEnd = std::clamp(waitRow, chunkBegin, chunkEnd);
+            computePairForcesOfRows<Friction>(particles, species, timeStep,
+                                              static_cast<std::uint32_t>(chunkBegin),
+                                              static_cast<std::uint32_t>(plainEnd), block);
+            for (std::int64_t index = plainEnd; index < chunkEnd; ++index) {
                 if (index == waitRow) {
                     waitForLaterRanges();
                 }
