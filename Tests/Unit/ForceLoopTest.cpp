@@ -1,0 +1,152 @@
+// The force loops (InteractionHandler) give bit for bit what the scalar contact kernels
+// (Interactions/ContactKernels.h) give when they are summed in the serial order: m g, then the
+// pairs row by row in list order. The pair loop stages every list pair and keeps it by adding its
+// touch test to the block's count (no branch on the data), so this checks that staging: that
+// exactly the touching pairs are evaluated, with their own inputs, that open pairs forget their
+// springs and that touching ones store the advanced spring back, on one thread and on two (whose
+// rows below a range's wait row take the same loop), with and without friction.
+
+#include "Interactions/ContactKernels.h"
+#include "Interactions/InteractionHandler.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+using namespace janssen;
+
+namespace {
+
+bool sameBits(const Vec3& a, const Vec3& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
+
+SpeciesHandler grainSpecies(double friction) {
+    LinearViscoelasticFrictionLaw::Parameters law;
+    law.contactTime = 1e-4;
+    law.restitution = 0.8;
+    law.slidingFriction = friction;
+    SpeciesHandler species;
+    species.add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
+    return species;
+}
+
+/// 1500 grains of d = 5 mm +-5 % at random in a 4 x 4 x 4 cm box: a dense random set in which
+/// about half of the neighbour list's pairs overlap, with random velocities and spins.
+ParticleHandler randomGrains(std::mt19937_64& random) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    ParticleHandler particles;
+    for (int k = 0; k < 1500; ++k) {
+        const Vec3 x(0.04 * unit(random), 0.04 * unit(random), 0.04 * unit(random));
+        const Vec3 v(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
+        const Vec3 omega = 100.0 * Vec3(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
+        particles.add(x, 2.5e-3 * (0.95 + 0.1 * unit(random)), 0, 2500.0, 0.1 * v, omega);
+    }
+    return particles;
+}
+
+/// The scalar kernels over the handler's list in the serial order. `springs` (the list's, before
+/// the step) are advanced as the step advances them. Returns the forces; `torques` gets the torques.
+template <bool Friction>
+std::vector<Vec3> referenceForces(const ParticleHandler& particles, const PairList& list,
+                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                  std::vector<Vec3>& springs, std::vector<Vec3>& torques) {
+    std::vector<Vec3> forces(particles.size());
+    torques.assign(particles.size(), Vec3::Zero());
+    for (std::size_t p = 0; p < particles.size(); ++p) {
+        forces[p] = particles.mass[p] * gravity;
+    }
+    for (std::uint32_t i = 0; i + 1 < list.rowStart.size(); ++i) {
+        for (std::uint32_t e = list.rowStart[i]; e < list.rowStart[i + 1]; ++e) {
+            const std::uint32_t j = list.partner[e];
+            const ContactForce contact =
+                pairContactForce<Friction>(particles, i, j, springs[e], species, timeStep);
+            if (!contact.touching) {
+                continue;
+            }
+            forces[i] += contact.force;
+            forces[j] -= contact.force;
+            torques[i] += contact.torqueOnFirst;
+            torques[j] += contact.torqueOnSecond;
+        }
+    }
+    return forces;
+}
+
+/// Two steps of forces on the random grains (the second with the springs of the first, after the
+/// grains moved by up to a tenth of a diameter, so that some contacts open and some close), each
+/// compared with the reference bit for bit.
+template <bool Friction>
+void expectTheScalarKernelsBits(unsigned threads) {
+    std::mt19937_64 random(11);
+    ParticleHandler particles = randomGrains(random);
+    const SpeciesHandler species = grainSpecies(Friction ? 0.5 : 0.0);
+    WallHandler walls;
+    InteractionHandler handler;
+    handler.setThreadCount(threads);
+    handler.setSkinFraction(0.3); // the moves below stay within the list
+    handler.setForceChunk(256);   // several chunks
+    const Vec3 gravity(0.0, 0.0, -9.81);
+    const double timeStep = 2e-6;
+    // Numbered by cell, as runs are: then the list's reach is shorter than a thread's range (half
+    // the grains), whose first rows have all their partners in it and take the branch-free loop
+    // (unsorted, every row would take the waiting loop).
+    handler.sortParticlesByCell(particles);
+    handler.rebuild(particles, walls);
+    if (threads > 1) {
+        ASSERT_LT(handler.pairList().longestReach, particles.size() / 3);
+    }
+    std::size_t touching = 0;
+    std::size_t opened = 0;
+    for (int step = 0; step < 2; ++step) {
+        if (step == 1) {
+            std::uniform_real_distribution<double> unit(-1.0, 1.0);
+            for (Vec3& x : particles.position) {
+                x += 2.5e-4 * Vec3(unit(random), unit(random), unit(random));
+            }
+            ASSERT_FALSE(handler.rebuildIfNeeded(particles, walls)) << "the moves must keep the list";
+        }
+        const PairList& list = handler.pairList();
+        std::vector<Vec3> springs = list.spring;
+        for (std::size_t e = 0; e < springs.size(); ++e) {
+            const Vec3 separation = particles.position[list.owner[e]] - particles.position[list.partner[e]];
+            const double reach = particles.radius[list.owner[e]] + particles.radius[list.partner[e]];
+            const bool touches = separation.squaredNorm() < reach * reach;
+            touching += touches ? 1 : 0;
+            opened += !touches && springs[e].squaredNorm() > 0.0 ? 1 : 0;
+        }
+        std::vector<Vec3> torques;
+        const std::vector<Vec3> forces =
+            referenceForces<Friction>(particles, list, species, gravity, timeStep, springs, torques);
+        handler.computeForces(particles, walls, species, gravity, timeStep);
+        for (std::size_t p = 0; p < particles.size(); ++p) {
+            ASSERT_TRUE(sameBits(forces[p], particles.force[p])) << "force on " << p << ", step " << step;
+            ASSERT_TRUE(sameBits(torques[p], particles.torque[p])) << "torque on " << p << ", step " << step;
+        }
+        for (std::size_t e = 0; e < springs.size(); ++e) {
+            ASSERT_TRUE(sameBits(springs[e], handler.pairList().spring[e])) << "spring of entry " << e;
+        }
+    }
+    // The scene must exercise the loop: many touching and many open pairs, and (with friction)
+    // open pairs whose stored spring the step must clear.
+    EXPECT_GT(touching, 2000u);
+    EXPECT_GT(handler.pairList().size() * 2 - touching, 2000u);
+    if (Friction) {
+        EXPECT_GT(opened, 50u);
+    }
+}
+
+} // namespace
+
+TEST(ForceLoop, FrictionalForcesAreTheScalarKernelsBitForBit) {
+    expectTheScalarKernelsBits<true>(1);
+}
+
+TEST(ForceLoop, FrictionlessForcesAreTheScalarKernelsBitForBit) {
+    expectTheScalarKernelsBits<false>(1);
+}
+
+TEST(ForceLoop, TwoThreadsGiveTheScalarKernelsBitForBit) {
+    expectTheScalarKernelsBits<true>(2);
+}
