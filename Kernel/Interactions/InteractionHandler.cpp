@@ -4,6 +4,7 @@
 #include "Interactions/NumericalInstability.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -37,6 +38,16 @@ private:
     const std::vector<StoredSpring>& sorted_;
     std::size_t next_ = 0;
 };
+
+/// Evaluates and adds a block of touching pairs (ContactBlocks.h), then empties it.
+template <bool Friction>
+void evaluatePairs(PairContactBlock& block, ParticleHandler& particles, double timeStep, Vec3* springs) {
+    if (block.count == 0) {
+        return;
+    }
+    evaluatePairBlock(block, Friction, timeStep);
+    addPairBlock<Friction>(block, particles, springs);
+}
 
 } // namespace
 
@@ -225,18 +236,31 @@ void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const Wa
     }
 }
 
+InteractionHandler::PairLoopTiming InteractionHandler::startPairLoop() {
+    activePairLoop_ = pairLoop_.next();
+    const double now =
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return {now, rebuildCount_};
+}
+
+void InteractionHandler::finishPairLoop(const PairLoopTiming& timing) {
+    const double now =
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    pairLoop_.record(now - timing.start, rebuildCount_ != timing.rebuilds);
+}
+
 void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls,
                                        const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                        const ParticleRangeAction& afterForces) {
+    const PairLoopTiming timing = startPairLoop();
     if (threads_ > 1) {
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, false, nullptr, afterForces);
-        return;
-    }
-    if (species.anyFriction()) {
+    } else if (species.anyFriction()) {
         computeForcesInChunks<true>(particles, walls, species, gravity, timeStep, afterForces);
     } else {
         computeForcesInChunks<false>(particles, walls, species, gravity, timeStep, afterForces);
     }
+    finishPairLoop(timing);
 }
 
 void InteractionHandler::computeForcesOnThreads(ParticleHandler& particles, WallHandler& walls,
@@ -257,7 +281,11 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
                                               double timeStep, bool renumber, const ParticleRangeMove& move,
                                               const ParticleRangeAction& afterForces) {
     if (threads_ > 1) {
+        // The step's move and rebuild run in the same job as the forces, so they are timed too; a
+        // step that rebuilt is not counted.
+        const PairLoopTiming timing = startPairLoop();
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces);
+        finishPairLoop(timing);
         return;
     }
     const DisplacementCheck moved = move(0, particles.size());
@@ -311,7 +339,12 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
             particles.force[withGravity] = particles.mass[withGravity] * gravity;
             particles.torque[withGravity].setZero();
         }
-        computePairForcesOfRows<Friction>(particles, species, timeStep, begin, end, scratch_.front().pairs);
+        if (activePairLoop_ == PairLoop::branchFree) {
+            computePairForcesBranchFree<Friction>(particles, species, timeStep, begin, end,
+                                                  scratch_.front().pairs);
+        } else {
+            computePairForcesOfRows<Friction>(particles, species, timeStep, begin, end);
+        }
         computeWallForcesOfRange<Friction>(particles, walls, species, timeStep, begin, end,
                                            scratch_.front().walls);
         if (afterForces) {
@@ -324,6 +357,44 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
     }
 }
 
+// The pairs of the rows [begin, end) with a branch per touch test: the touching pairs are collected
+// into blocks, evaluated by the vector kernel and added in list order (ContactBlocks.h); the others
+// only have their springs cleared.
+template <bool Friction>
+void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species,
+                                                 double timeStep, std::uint32_t begin, std::uint32_t end) {
+    PairContactBlock& block = scratch_.front().pairs;
+    block.count = 0;
+    // Local pointers: the block's stores cannot then make the compiler reload them every pair.
+    const Vec3* const position = particles.position.data();
+    const double* const radius = particles.radius.data();
+    const std::uint32_t* const rowStart = pairs_.rowStart.data();
+    const std::uint32_t* const partner = pairs_.partner.data();
+    Vec3* const spring = pairs_.spring.data();
+    for (std::uint32_t i = begin; i < end; ++i) {
+        const Vec3 xi = position[i];
+        const RowParticle row(particles, i);
+        for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
+            const std::uint32_t j = partner[e];
+            const Vec3 separation = xi - position[j];
+            const double distanceSquared = separation.squaredNorm();
+            const double radiusSum = row.radius + radius[j];
+            if (distanceSquared >= radiusSum * radiusSum) {
+                if constexpr (Friction) {
+                    spring[e].setZero(); // an open contact forgets
+                }
+                continue;
+            }
+            appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared, radiusSum,
+                                 spring[e]);
+            if (block.full()) {
+                evaluatePairs<Friction>(block, particles, timeStep, spring);
+            }
+        }
+    }
+    evaluatePairs<Friction>(block, particles, timeStep, spring);
+}
+
 // The pairs of the rows [begin, end), without a branch on the data: a settled bed presents the
 // same touching and open pairs every step, and the branch predictor learns that sequence for
 // some 2e4 branches (the paper's bed: 9581 list pairs), but not for a wider bed, whose touch
@@ -333,9 +404,10 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
 // the touching pairs only, and adds the forces contact by contact in list order, as before
 // (Performance.md, "Branches the predictor cannot learn").
 template <bool Friction>
-void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species,
-                                                 double timeStep, std::uint32_t begin, std::uint32_t end,
-                                                 PairContactBlock& block) {
+void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
+                                                     const SpeciesHandler& species, double timeStep,
+                                                     std::uint32_t begin, std::uint32_t end,
+                                                     PairContactBlock& block) {
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
     const Vec3* const position = particles.position.data();
@@ -405,12 +477,12 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
     }
 }
 
-template void InteractionHandler::computePairForcesOfRows<true>(ParticleHandler&, const SpeciesHandler&,
-                                                                double, std::uint32_t, std::uint32_t,
-                                                                PairContactBlock&);
-template void InteractionHandler::computePairForcesOfRows<false>(ParticleHandler&, const SpeciesHandler&,
-                                                                 double, std::uint32_t, std::uint32_t,
-                                                                 PairContactBlock&);
+template void InteractionHandler::computePairForcesBranchFree<true>(ParticleHandler&, const SpeciesHandler&,
+                                                                    double, std::uint32_t, std::uint32_t,
+                                                                    PairContactBlock&);
+template void InteractionHandler::computePairForcesBranchFree<false>(ParticleHandler&, const SpeciesHandler&,
+                                                                     double, std::uint32_t, std::uint32_t,
+                                                                     PairContactBlock&);
 template void InteractionHandler::computeWallForcesOfRange<true>(ParticleHandler&, const WallHandler&,
                                                                  const SpeciesHandler&, double, std::uint32_t,
                                                                  std::uint32_t, WallContactBlock&);

@@ -8,6 +8,7 @@
 #include "Interactions/ContactKernels.h"
 #include "Interactions/ContactLists.h"
 #include "Interactions/LinkedCellGrid.h"
+#include "Interactions/PairLoopChooser.h"
 #include "Interactions/ThreadRangeBalancer.h"
 #include "Interactions/WallBlockSums.h"
 #include "Parallel/PassSignal.h"
@@ -62,6 +63,11 @@ public:
     /// Sets the chunk of the force loops: a positive multiple of wallSumBlock, else
     /// std::invalid_argument. The chunk changes no bit of the trajectory, only what stays cached.
     void setForceChunk(std::uint32_t particles);
+    /// Which pair loop runs (PairLoopChooser.h): automatic (the default) times both now and then
+    /// and runs the faster; rows or branchFree fix one. Any choice gives the same bits.
+    void setPairLoop(PairLoop loop) { pairLoop_.set(loop); }
+    /// The pair loop of the last force computation.
+    PairLoop pairLoopInUse() const { return activePairLoop_; }
     /// The skin as a fraction of the largest particle diameter, used unless setSkin gave one in
     /// metres (default defaultSkinFraction). A thinner skin gives shorter lists and more rebuilds;
     /// the trajectory is the same bit for bit (sortParticlesByCell numbers the particles by cells
@@ -175,7 +181,18 @@ private:
                                const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces);
     template <bool Friction>
     void computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species, double timeStep,
-                                 std::uint32_t begin, std::uint32_t end, PairContactBlock& block);
+                                 std::uint32_t begin, std::uint32_t end);
+    template <bool Friction>
+    void computePairForcesBranchFree(ParticleHandler& particles, const SpeciesHandler& species,
+                                     double timeStep, std::uint32_t begin, std::uint32_t end,
+                                     PairContactBlock& block);
+    /// What a timed force computation started with (PairLoopChooser).
+    struct PairLoopTiming {
+        double start = 0.0;
+        std::size_t rebuilds = 0;
+    };
+    PairLoopTiming startPairLoop();
+    void finishPairLoop(const PairLoopTiming& timing);
     template <bool Friction>
     void computeWallForcesOfRange(ParticleHandler& particles, const WallHandler& walls,
                                   const SpeciesHandler& species, double timeStep, std::uint32_t begin,
@@ -203,6 +220,8 @@ private:
 
     unsigned threads_ = 1;
     std::uint32_t forceChunk_ = defaultForceChunk;
+    PairLoopChooser pairLoop_;
+    PairLoop activePairLoop_ = PairLoop::rows; ///< the loop of the force computation under way
     // Buffers of the parallel force loops, sized at each rebuild: each pair's force on i and the
     // torques on i and j, and for each particle the pairs in which it is the partner j.
     std::vector<Vec3> pairForce_;

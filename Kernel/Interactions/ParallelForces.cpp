@@ -319,12 +319,14 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 force[p] = particles.mass[p] * gravity;
                 torque[p].setZero();
             }
-            // The rows below waitRow have all their partners in this range: the serial loop's
-            // branch-free walk (InteractionHandler.cpp). The rest wait and buffer, below.
-            const std::int64_t plainEnd = std::clamp(waitRow, chunkBegin, chunkEnd);
-            computePairForcesOfRows<Friction>(particles, species, timeStep,
-                                              static_cast<std::uint32_t>(chunkBegin),
-                                              static_cast<std::uint32_t>(plainEnd), block);
+            // With the branch-free pair loop, the rows below waitRow, whose partners all lie in this
+            // range, take the serial one (InteractionHandler.cpp); the rest wait and buffer, below.
+            const std::int64_t plainEnd = activePairLoop_ == PairLoop::branchFree
+                                              ? std::clamp(waitRow, chunkBegin, chunkEnd)
+                                              : chunkBegin;
+            computePairForcesBranchFree<Friction>(particles, species, timeStep,
+                                                  static_cast<std::uint32_t>(chunkBegin),
+                                                  static_cast<std::uint32_t>(plainEnd), block);
             for (std::int64_t index = plainEnd; index < chunkEnd; ++index) {
                 if (index == waitRow) {
                     waitForLaterRanges();

@@ -9,6 +9,7 @@
 ///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
 ///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
+///     [--pair-loop automatic|rows|branch-free]
 ///
 /// The machine's speed drifts by tens of per cent between minutes, and a size's repeats run
 /// within the same minute or two: `--interleave` keeps every size in memory and runs one repeat of
@@ -169,9 +170,11 @@ struct SizeCase {
 /// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
 /// runs the untimed warm-up steps.
 std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies, unsigned threads,
-                                     std::uint64_t sortInterval, std::size_t warmup, unsigned symmetry) {
+                                     std::uint64_t sortInterval, std::size_t warmup, unsigned symmetry,
+                                     PairLoop pairLoop) {
     auto tiled = std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0,
                                             threads, symmetry);
+    tiled->interactions().setPairLoop(pairLoop);
     tiled->initialize();
     if (sortInterval > 0) {
         tiled->setSortInterval(sortInterval);
@@ -185,14 +188,14 @@ std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies,
 
 /// Builds a size: one bed of `copies` copies, or (separate layouts) `copies` beds of one.
 SizeCase prepareSize(const RestartData& bed, std::size_t copies, unsigned threads, std::uint64_t sortInterval,
-                     std::size_t warmup, Layout layout) {
+                     std::size_t warmup, Layout layout, PairLoop pairLoop) {
     SizeCase size;
     if (layout == Layout::tiled || copies <= 1) {
-        size.beds.push_back(prepareBed(bed, copies, threads, sortInterval, warmup, 0));
+        size.beds.push_back(prepareBed(bed, copies, threads, sortInterval, warmup, 0, pairLoop));
     } else {
         for (std::size_t k = 0; k < copies; ++k) {
             const unsigned symmetry = layout == Layout::separate ? static_cast<unsigned>(k % 8) : 0;
-            size.beds.push_back(prepareBed(bed, 1, threads, sortInterval, warmup, symmetry));
+            size.beds.push_back(prepareBed(bed, 1, threads, sortInterval, warmup, symmetry, pairLoop));
         }
     }
     for (const auto& tiled : size.beds) {
@@ -232,10 +235,12 @@ void printSize(const SizeCase& size) {
         listPairs += static_cast<double>(tiled->interactions().pairList().size());
     }
     const double middle = median(size.rates);
-    std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu\n", n, middle,
+    const PairLoop loop = size.beds.front()->interactions().pairLoopInUse();
+    std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu %12s\n", n, middle,
                 *std::min_element(size.rates.begin(), size.rates.end()),
                 *std::max_element(size.rates.begin(), size.rates.end()), 1e9 / middle, size.bytesPerParticle,
-                contacts / n, kineticEnergy / n, listPairs / n, size.rebuilds() - size.rebuildsBefore);
+                contacts / n, kineticEnergy / n, listPairs / n, size.rebuilds() - size.rebuildsBefore,
+                loop == PairLoop::branchFree ? "branch-free" : "rows");
 }
 
 /// Each size's cost relative to its round's median over the sizes (median over the rounds), and
@@ -278,6 +283,7 @@ int main(int argc, char** argv) {
     std::uint64_t sortInterval = 0;
     bool interleave = false;
     std::string layoutName = "tiled";
+    std::string pairLoopName = "automatic";
     po::options_description options("scaling-benchmark options");
     options.add_options()("help", "show this help")("bed", po::value(&bedFile)->default_value(bedFile),
                                                     "settled bed written by settled-bed-benchmark")(
@@ -294,7 +300,8 @@ int main(int argc, char** argv) {
         "keep all sizes in memory and run one repeat of each in turn (all share the machine's drift)")(
         "layout", po::value(&layoutName)->default_value(layoutName),
         "tiled (one bed of K copies), separate (K beds, turned by the square's symmetries) or separate-same "
-        "(K identical beds)");
+        "(K identical beds)")("pair-loop", po::value(&pairLoopName)->default_value(pairLoopName),
+                              "automatic (timed now and then, the faster runs), rows or branch-free");
     po::variables_map arguments;
     try {
         po::store(po::parse_command_line(argc, argv, options), arguments);
@@ -312,18 +319,28 @@ int main(int argc, char** argv) {
             throw std::invalid_argument("--layout must be tiled, separate or separate-same, not '" +
                                         layoutName + "'");
         }
+        PairLoop pairLoop = PairLoop::automatic;
+        if (pairLoopName == "rows") {
+            pairLoop = PairLoop::rows;
+        } else if (pairLoopName == "branch-free") {
+            pairLoop = PairLoop::branchFree;
+        } else if (pairLoopName != "automatic") {
+            throw std::invalid_argument("--pair-loop must be automatic, rows or branch-free, not '" +
+                                        pairLoopName + "'");
+        }
         const RestartData bed = readRestartFile(bedFile);
-        // The last four columns tell how much of the bed is at rest and what the force loop walks:
+        // The last five columns tell how much of the bed is at rest and what the force loop walks:
         // contacts per particle (pair and wall contacts after the timed steps), the mean kinetic
-        // energy per particle, the neighbour-list pairs per particle and the list rebuilds during
-        // the timed steps.
-        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s\n", "N", "pts/s median", "min", "max",
-                    "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds");
+        // energy per particle, the neighbour-list pairs per particle, the list rebuilds during
+        // the timed steps and the pair loop of the last step (of the first bed).
+        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s %12s\n", "N", "pts/s median", "min",
+                    "max", "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds",
+                    "pair loop");
         const std::vector<std::size_t> sizes = parseList(copiesText);
         if (!interleave) {
             for (std::size_t copies : sizes) {
                 const double memoryBefore = peakResidentBytes();
-                SizeCase size = prepareSize(bed, copies, threads, sortInterval, warmup, layout);
+                SizeCase size = prepareSize(bed, copies, threads, sortInterval, warmup, layout, pairLoop);
                 for (std::size_t r = 0; r < repeats; ++r) {
                     timeRepeat(size, steps);
                 }
@@ -337,7 +354,7 @@ int main(int argc, char** argv) {
         std::vector<SizeCase> all;
         for (std::size_t copies : sizes) {
             const double memoryBefore = peakResidentBytes();
-            all.push_back(prepareSize(bed, copies, threads, sortInterval, warmup, layout));
+            all.push_back(prepareSize(bed, copies, threads, sortInterval, warmup, layout, pairLoop));
             all.back().bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / all.back().n;
         }
         for (std::size_t r = 0; r < repeats; ++r) {

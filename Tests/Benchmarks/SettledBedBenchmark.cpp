@@ -14,7 +14,8 @@
 /// `threads<N>` (the bed on N threads, whatever --threads says) or `skin<F>` (a Verlet skin of F
 /// times the largest diameter instead of 0.1; `--compare skin0.1,skin0.05` with `--wall-velocity`
 /// measures the trade of list length against rebuilds) or `chunk<N>` (the force loops in
-/// chunks of N particles, a multiple of 64, instead of 2048). Besides each variant's median, it
+/// chunks of N particles, a multiple of 64, instead of 2048) or `rows` / `branchfree` (that pair
+/// loop instead of the automatic choice, PairLoopChooser.h). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
 /// (`--compare threads1,threads2` measures what a second thread gives).
@@ -73,12 +74,25 @@ struct BenchmarkSettings {
 struct Variant {
     std::string name;
     bool friction = true;
-    std::uint64_t vtkEvery = 0;   ///< steps between VTK frames; 0 = none
-    std::uint64_t cgEvery = 0;    ///< steps between CG profiles; 0 = none
-    unsigned threads = 0;         ///< threads of the force loops; 0 = --threads
-    double skinFraction = 0.0;    ///< Verlet skin / largest diameter; 0 = the default
-    std::uint32_t forceChunk = 0; ///< particles per chunk of the force loops; 0 = the default
+    std::uint64_t vtkEvery = 0;              ///< steps between VTK frames; 0 = none
+    std::uint64_t cgEvery = 0;               ///< steps between CG profiles; 0 = none
+    unsigned threads = 0;                    ///< threads of the force loops; 0 = --threads
+    double skinFraction = 0.0;               ///< Verlet skin / largest diameter; 0 = the default
+    std::uint32_t forceChunk = 0;            ///< particles per chunk of the force loops; 0 = the default
+    PairLoop pairLoop = PairLoop::automatic; ///< the pair loop (PairLoopChooser.h)
 };
+
+const char* pairLoopName(PairLoop loop) {
+    switch (loop) {
+    case PairLoop::rows:
+        return "rows";
+    case PairLoop::branchFree:
+        return "branch-free";
+    case PairLoop::automatic:
+        break;
+    }
+    return "automatic";
+}
 
 Variant parseVariant(const std::string& name) {
     Variant variant;
@@ -119,6 +133,10 @@ Variant parseVariant(const std::string& name) {
         variant.threads = static_cast<unsigned>(whole(7, 256, "the thread count"));
     } else if (name.rfind("skin", 0) == 0) {
         variant.skinFraction = numberAfter(4, 1e-6, 1.0, "the skin fraction");
+    } else if (name == "rows") {
+        variant.pairLoop = PairLoop::rows;
+    } else if (name == "branchfree") {
+        variant.pairLoop = PairLoop::branchFree;
     } else if (name.rfind("chunk", 0) == 0) {
         variant.forceChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
         if (variant.forceChunk % wallSumBlock != 0) {
@@ -317,9 +335,10 @@ int main(int argc, char** argv) {
         "compare", po::value(&settings.compare)->default_value(settings.compare),
         "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps), "
         "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter), chunk<N> (force "
-        "loops in chunks of N particles, a multiple of 64)")(
-        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
-        "folder for the vtk<N> variants' frames")(
+        "loops in chunks of N particles, a multiple of 64), rows / branchfree (that pair loop, not the "
+        "automatic "
+        "choice)")("scratch", po::value(&settings.scratch)->default_value(settings.scratch),
+                   "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
         "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
@@ -431,6 +450,7 @@ int main(int argc, char** argv) {
         if (variant.forceChunk > 0) {
             copy.interactions().setForceChunk(variant.forceChunk);
         }
+        copy.interactions().setPairLoop(variant.pairLoop);
         applyRestart(restart, copy);
         if (settings.sortInterval > 0) {
             copy.setSortInterval(settings.sortInterval);
@@ -516,12 +536,15 @@ int main(int argc, char** argv) {
         }
         const auto [lowestRatio, highestRatio] = std::minmax_element(roundRatios.begin(), roundRatios.end());
         std::printf("%s: median %.4g (%.3f of %s; per round %.3f, %.3f-%.3f), spread %.4g-%.4g, %zu outputs, "
-                    "%zu list rebuilds in %zu steps, contacts %zu + %zu wall (neighbour-list pairs %zu)\n",
+                    "%zu list rebuilds in %zu steps, contacts %zu + %zu wall (neighbour-list pairs %zu), "
+                    "pair loop at "
+                    "the end: %s\n",
                     run.variant.name.c_str(), median(run.rates), median(run.rates) / reference,
                     runs.front().variant.name.c_str(), median(roundRatios), *lowestRatio, *highestRatio,
                     *lowest, *highest, run.outputs, run.rebuilds, settings.repeats * settings.steps,
                     runStats.particleContacts, runStats.wallContacts,
-                    run.bed->interactions().pairList().size());
+                    run.bed->interactions().pairList().size(),
+                    pairLoopName(run.bed->interactions().pairLoopInUse()));
         if (run.bed->interactions().threadCount() > 1) {
             std::printf("%s: the threads' shares of the particles at the end:", run.variant.name.c_str());
             for (double share : run.bed->interactions().threadShares()) {

@@ -1,10 +1,11 @@
 // The force loops (InteractionHandler) give bit for bit what the scalar contact kernels
 // (Interactions/ContactKernels.h) give when they are summed in the serial order: m g, then the
-// pairs row by row in list order. The pair loop stages every list pair and keeps it by adding its
-// touch test to the block's count (no branch on the data), so this checks that staging: that
-// exactly the touching pairs are evaluated, with their own inputs, that open pairs forget their
-// springs and that touching ones store the advanced spring back, on one thread and on two (whose
-// rows below a range's wait row take the same loop), with and without friction.
+// pairs row by row in list order, with either pair loop (PairLoopChooser.h). The branch-free loop
+// stages every list pair and keeps it by adding its touch test to the block's count, so this
+// checks that staging: that exactly the touching pairs are evaluated, with their own inputs, that
+// open pairs forget their springs and that touching ones store the advanced spring back, on one
+// thread and on two (whose rows below a range's wait row take the same loop), with and without
+// friction. And that the automatic choice picks the faster loop of a trial.
 
 #include "Interactions/ContactKernels.h"
 #include "Interactions/InteractionHandler.h"
@@ -78,13 +79,14 @@ std::vector<Vec3> referenceForces(const ParticleHandler& particles, const PairLi
 /// grains moved by up to a tenth of a diameter, so that some contacts open and some close), each
 /// compared with the reference bit for bit.
 template <bool Friction>
-void expectTheScalarKernelsBits(unsigned threads) {
+void expectTheScalarKernelsBits(unsigned threads, PairLoop loop) {
     std::mt19937_64 random(11);
     ParticleHandler particles = randomGrains(random);
     const SpeciesHandler species = grainSpecies(Friction ? 0.5 : 0.0);
     WallHandler walls;
     InteractionHandler handler;
     handler.setThreadCount(threads);
+    handler.setPairLoop(loop);
     handler.setSkinFraction(0.3); // the moves below stay within the list
     handler.setForceChunk(256);   // several chunks
     const Vec3 gravity(0.0, 0.0, -9.81);
@@ -120,6 +122,7 @@ void expectTheScalarKernelsBits(unsigned threads) {
         const std::vector<Vec3> forces =
             referenceForces<Friction>(particles, list, species, gravity, timeStep, springs, torques);
         handler.computeForces(particles, walls, species, gravity, timeStep);
+        ASSERT_EQ(handler.pairLoopInUse(), loop);
         for (std::size_t p = 0; p < particles.size(); ++p) {
             ASSERT_TRUE(sameBits(forces[p], particles.force[p])) << "force on " << p << ", step " << step;
             ASSERT_TRUE(sameBits(torques[p], particles.torque[p])) << "torque on " << p << ", step " << step;
@@ -140,13 +143,47 @@ void expectTheScalarKernelsBits(unsigned threads) {
 } // namespace
 
 TEST(ForceLoop, FrictionalForcesAreTheScalarKernelsBitForBit) {
-    expectTheScalarKernelsBits<true>(1);
+    expectTheScalarKernelsBits<true>(1, PairLoop::rows);
+    expectTheScalarKernelsBits<true>(1, PairLoop::branchFree);
 }
 
 TEST(ForceLoop, FrictionlessForcesAreTheScalarKernelsBitForBit) {
-    expectTheScalarKernelsBits<false>(1);
+    expectTheScalarKernelsBits<false>(1, PairLoop::rows);
+    expectTheScalarKernelsBits<false>(1, PairLoop::branchFree);
 }
 
 TEST(ForceLoop, TwoThreadsGiveTheScalarKernelsBitForBit) {
-    expectTheScalarKernelsBits<true>(2);
+    expectTheScalarKernelsBits<true>(2, PairLoop::rows);
+    expectTheScalarKernelsBits<true>(2, PairLoop::branchFree);
+}
+
+TEST(PairLoopChooser, ATrialTimesBothLoopsAndTheFasterRunsUntilTheNext) {
+    // Warm-up steps (the first of each loop's trial) and steps that rebuilt the lists are not
+    // counted: here they are made the fastest, so counting them would pick the wrong loop.
+    for (const bool branchFreeFaster : {false, true}) {
+        PairLoopChooser chooser;
+        const double rowsTime = branchFreeFaster ? 2.0 : 1.0;
+        const double branchFreeTime = branchFreeFaster ? 1.0 : 2.0;
+        for (std::uint64_t step = 0; step < 2 * PairLoopChooser::cycle; ++step) {
+            const PairLoop loop = chooser.next();
+            const std::uint64_t position = step % PairLoopChooser::cycle;
+            if (position < 2 * PairLoopChooser::trialSteps) {
+                ASSERT_EQ(loop,
+                          position < PairLoopChooser::trialSteps ? PairLoop::rows : PairLoop::branchFree);
+            } else {
+                ASSERT_EQ(loop, branchFreeFaster ? PairLoop::branchFree : PairLoop::rows) << "step " << step;
+            }
+            const bool warmUp = position == 0 || position == PairLoopChooser::trialSteps;
+            const bool rebuilt = position == 1;
+            const double seconds =
+                warmUp || rebuilt ? 0.1 : (loop == PairLoop::rows ? rowsTime : branchFreeTime);
+            chooser.record(seconds, rebuilt);
+        }
+    }
+    PairLoopChooser fixed;
+    fixed.set(PairLoop::branchFree);
+    for (int step = 0; step < 10; ++step) {
+        EXPECT_EQ(fixed.next(), PairLoop::branchFree);
+        fixed.record(1.0, false);
+    }
 }

@@ -1,0 +1,90 @@
+#pragma once
+/// \file PairLoopChooser.h
+/// Which of the two pair loops of the force computation runs, chosen by timing both now and then.
+///
+/// The loops give the same forces bit for bit (ForceLoopTest); only their speed differs, and which
+/// is faster depends on the scene and the processor. The row loop branches on each touch test: fast
+/// while the branch predictor guesses the tests right, as it does in a small bed at rest (it learns
+/// the repeated sequence of some 2e4 outcomes) and wherever most list pairs are open (a sliding
+/// column); a wide bed at rest defeats it, since half its tests come out either way. The
+/// branch-free loop stages every list pair instead, which costs a few per cent more work and no
+/// mispredictions (Performance.md, "Branches the predictor cannot learn").
+///
+/// In automatic mode each cycle of `cycle` force computations starts with a trial: `trialSteps`
+/// computations with each loop in turn, of which all but the first of each (the predictor's and
+/// the caches' warm-up) are timed; the loop with the smaller fastest time runs for the rest of the
+/// cycle. A timed computation that rebuilt the lists is not counted.
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
+namespace janssen {
+
+/// The pair loops (see the file comment).
+enum class PairLoop {
+    automatic,  ///< timed now and then, the faster runs
+    rows,       ///< a branch per touch test
+    branchFree, ///< every list pair staged, kept by its touch test's outcome
+};
+
+/// Times the two pair loops now and then and tells which to run (see the file comment).
+class PairLoopChooser {
+public:
+    static constexpr std::uint64_t cycle = 2000;   ///< force computations per trial and choice
+    static constexpr std::uint64_t trialSteps = 3; ///< computations with each loop in a trial
+
+    /// Fixes the loop, or (automatic) times both from the next computation on.
+    void set(PairLoop loop) {
+        mode_ = loop;
+        calls_ = 0;
+        choice_ = PairLoop::rows;
+    }
+    /// The mode set.
+    PairLoop mode() const { return mode_; }
+
+    /// The loop of the next force computation.
+    PairLoop next() const {
+        if (mode_ != PairLoop::automatic) {
+            return mode_;
+        }
+        const std::uint64_t position = calls_ % cycle;
+        if (position < 2 * trialSteps) {
+            return position < trialSteps ? PairLoop::rows : PairLoop::branchFree;
+        }
+        return choice_;
+    }
+
+    /// Records that a force computation ran with next()'s loop, taking `seconds` (`rebuilt`: it
+    /// rebuilt the lists, so its time says nothing about the loop).
+    void record(double seconds, bool rebuilt) {
+        if (mode_ != PairLoop::automatic) {
+            return;
+        }
+        const std::uint64_t position = calls_ % cycle;
+        if (position == 0) {
+            fastestRows_ = fastestBranchFree_ = std::numeric_limits<double>::infinity();
+        }
+        const bool warmUp = position == 0 || position == trialSteps;
+        if (position < 2 * trialSteps && !warmUp && !rebuilt) {
+            double& fastest = position < trialSteps ? fastestRows_ : fastestBranchFree_;
+            fastest = std::min(fastest, seconds);
+        }
+        if (position + 1 == 2 * trialSteps) {
+            choice_ = fastestBranchFree_ < fastestRows_ ? PairLoop::branchFree : PairLoop::rows;
+        }
+        ++calls_;
+    }
+
+    /// The loop the last trial chose (rows before the first trial's end).
+    PairLoop choice() const { return choice_; }
+
+private:
+    PairLoop mode_ = PairLoop::automatic;
+    PairLoop choice_ = PairLoop::rows;
+    std::uint64_t calls_ = 0;
+    double fastestRows_ = std::numeric_limits<double>::infinity();
+    double fastestBranchFree_ = std::numeric_limits<double>::infinity();
+};
+
+} // namespace janssen
