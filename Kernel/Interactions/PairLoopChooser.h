@@ -11,9 +11,12 @@
 /// mispredictions (Performance.md, "Branches the predictor cannot learn").
 ///
 /// In automatic mode each cycle of `cycle` force computations starts with a trial: `trialSteps`
-/// computations with each loop in turn, of which all but the first of each (the predictor's and
-/// the caches' warm-up) are timed; the loop with the smaller fastest time runs for the rest of the
-/// cycle. A timed computation that rebuilt the lists is not counted.
+/// computations with each loop in turn, of which the second half of each is timed; the loop with
+/// the smaller fastest time runs for the rest of the cycle. The first half is the predictor's
+/// warm-up: on the paper's bed the row loop needs about six steps to learn the sequence again
+/// once the other loop has run for a while (311, 252, 239, 240, 181, 157, then 138-143 us per
+/// step, measured), and a trial that timed those chose the slower loop for good. A timed
+/// computation that rebuilt the lists is not counted.
 
 #include <algorithm>
 #include <cstdint>
@@ -31,8 +34,11 @@ enum class PairLoop {
 /// Times the two pair loops now and then and tells which to run (see the file comment).
 class PairLoopChooser {
 public:
-    static constexpr std::uint64_t cycle = 2000;   ///< force computations per trial and choice
-    static constexpr std::uint64_t trialSteps = 3; ///< computations with each loop in a trial
+    static constexpr std::uint64_t cycle = 4000;    ///< force computations per trial and choice
+    static constexpr std::uint64_t trialSteps = 16; ///< computations with each loop in a trial
+
+    /// True for the computations of a trial that are not timed (each loop's first half).
+    static constexpr bool isWarmUp(std::uint64_t position) { return position % trialSteps < trialSteps / 2; }
 
     /// Fixes the loop, or (automatic) times both from the next computation on.
     void set(PairLoop loop) {
@@ -65,8 +71,7 @@ public:
         if (position == 0) {
             fastestRows_ = fastestBranchFree_ = std::numeric_limits<double>::infinity();
         }
-        const bool warmUp = position == 0 || position == trialSteps;
-        if (position < 2 * trialSteps && !warmUp && !rebuilt) {
+        if (position < 2 * trialSteps && !isWarmUp(position) && !rebuilt) {
             double& fastest = position < trialSteps ? fastestRows_ : fastestBranchFree_;
             fastest = std::min(fastest, seconds);
         }

@@ -158,7 +158,7 @@ TEST(ForceLoop, TwoThreadsGiveTheScalarKernelsBitForBit) {
 }
 
 TEST(PairLoopChooser, ATrialTimesBothLoopsAndTheFasterRunsUntilTheNext) {
-    // Warm-up steps (the first of each loop's trial) and steps that rebuilt the lists are not
+    // Warm-up steps (the first half of each loop's trial) and steps that rebuilt the lists are not
     // counted: here they are made the fastest, so counting them would pick the wrong loop.
     for (const bool branchFreeFaster : {false, true}) {
         PairLoopChooser chooser;
@@ -173,8 +173,9 @@ TEST(PairLoopChooser, ATrialTimesBothLoopsAndTheFasterRunsUntilTheNext) {
             } else {
                 ASSERT_EQ(loop, branchFreeFaster ? PairLoop::branchFree : PairLoop::rows) << "step " << step;
             }
-            const bool warmUp = position == 0 || position == PairLoopChooser::trialSteps;
-            const bool rebuilt = position == 1;
+            const bool warmUp =
+                position < 2 * PairLoopChooser::trialSteps && PairLoopChooser::isWarmUp(position);
+            const bool rebuilt = position == PairLoopChooser::trialSteps - 1;
             const double seconds =
                 warmUp || rebuilt ? 0.1 : (loop == PairLoop::rows ? rowsTime : branchFreeTime);
             chooser.record(seconds, rebuilt);
