@@ -401,7 +401,9 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
 // tests it then misses about half the time. So the loop walks the list's entries (no branch
 // where a row ends), stages every pair and keeps it by adding the touch test's outcome to the
 // block's count, clears the open ones' springs by a mask, then gathers the rest of the inputs of
-// the touching pairs only, and adds the forces contact by contact in list order, as before
+// the touching pairs only, and adds the forces contact by contact in list order, as before. It
+// does more work per pair than the row loop above, which wins where the predictor guesses right
+// (the paper's bed, a sliding column); PairLoopChooser times the two and runs the faster
 // (Performance.md, "Branches the predictor cannot learn").
 template <bool Friction>
 void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
