@@ -81,9 +81,6 @@ public:
         ++calls_;
     }
 
-    /// The loop the last trial chose (rows before the first trial's end).
-    PairLoop choice() const { return choice_; }
-
 private:
     PairLoop mode_ = PairLoop::automatic;
     PairLoop choice_ = PairLoop::rows;

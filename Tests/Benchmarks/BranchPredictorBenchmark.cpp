@@ -9,6 +9,8 @@
 ///
 ///     branch-predictor-benchmark [--lengths 1000,3000,10000,...] [--branches 300000000]
 
+#include "CommaList.h"
+
 #include <boost/program_options.hpp>
 
 #include <algorithm>
@@ -16,7 +18,6 @@
 #include <cstdio>
 #include <iostream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,15 +37,6 @@ namespace {
         }
     }
     return count;
-}
-
-std::vector<std::size_t> parseList(const std::string& text) {
-    std::vector<std::size_t> values;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, ',');) {
-        values.push_back(std::stoul(item));
-    }
-    return values;
 }
 
 } // namespace
@@ -68,7 +60,7 @@ int main(int argc, char** argv) {
         std::mt19937_64 random(3);
         std::uniform_real_distribution<double> unit(0.0, 1.0);
         std::printf("%10s %14s %12s\n", "branches", "ns/branch", "taken");
-        for (std::size_t length : parseList(lengths)) {
+        for (std::size_t length : parseCommaList(lengths)) {
             if (length == 0) {
                 throw std::invalid_argument("--lengths: a length must be positive");
             }

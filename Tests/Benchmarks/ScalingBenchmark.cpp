@@ -28,6 +28,8 @@
 #include "DPMBase.h"
 #include "IO/RestartFile.h"
 
+#include "CommaList.h"
+
 #include <boost/program_options.hpp>
 
 #include <sys/resource.h>
@@ -38,7 +40,6 @@
 #include <iostream>
 #include <memory>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -136,15 +137,6 @@ public:
         setTimeStepFraction(1.0 / 50.0);
     }
 };
-
-std::vector<std::size_t> parseList(const std::string& text) {
-    std::vector<std::size_t> values;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, ',');) {
-        values.push_back(std::stoul(item));
-    }
-    return values;
-}
 
 /// How a size of K bed copies is laid out (see the file comment).
 enum class Layout { tiled, separate, separateSame };
@@ -336,7 +328,7 @@ int main(int argc, char** argv) {
         std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s %12s\n", "N", "pts/s median", "min",
                     "max", "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds",
                     "pair loop");
-        const std::vector<std::size_t> sizes = parseList(copiesText);
+        const std::vector<std::size_t> sizes = parseCommaList(copiesText);
         if (!interleave) {
             for (std::size_t copies : sizes) {
                 const double memoryBefore = peakResidentBytes();
