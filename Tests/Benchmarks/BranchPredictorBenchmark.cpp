@@ -9,6 +9,7 @@
 ///
 ///     branch-predictor-benchmark [--lengths 1000,3000,10000,...] [--branches 300000000]
 
+#include "BenchmarkOptions.h"
 #include "CommaList.h"
 
 #include <boost/program_options.hpp>
@@ -50,11 +51,7 @@ int main(int argc, char** argv) {
                                             "comma-separated lengths of the repeated sequence of branches")(
         "branches", po::value(&branches)->default_value(branches), "branches timed per length");
     try {
-        po::variables_map arguments;
-        po::store(po::parse_command_line(argc, argv, options), arguments);
-        po::notify(arguments);
-        if (arguments.count("help")) {
-            std::cout << options << "\n";
+        if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;
         }
         std::mt19937_64 random(3);

@@ -12,6 +12,7 @@
 ///     memory-streams-benchmark [--fields 1,4,8,16,24] [--groupings 1,4] [--particles 1000,1005828]
 ///                              [--offsets 832]
 
+#include "BenchmarkOptions.h"
 #include "CommaList.h"
 
 #include <boost/program_options.hpp>
@@ -100,11 +101,7 @@ int main(int argc, char** argv) {
         "comma-separated offsets in bytes between the arrays' starts within a page (0: all alike)")(
         "timed", po::value(&fieldsTimed)->default_value(fieldsTimed), "particle-fields timed per case");
     try {
-        po::variables_map arguments;
-        po::store(po::parse_command_line(argc, argv, options), arguments);
-        po::notify(arguments);
-        if (arguments.count("help")) {
-            std::cout << options << "\n";
+        if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;
         }
         std::printf("%7s %7s %7s %8s %10s %10s %12s %10s %8s\n", "fields", "fields/", "arrays", "offset", "N",

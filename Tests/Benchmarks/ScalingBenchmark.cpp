@@ -28,6 +28,7 @@
 #include "DPMBase.h"
 #include "IO/RestartFile.h"
 
+#include "BenchmarkOptions.h"
 #include "CommaList.h"
 
 #include <boost/program_options.hpp>
@@ -294,12 +295,8 @@ int main(int argc, char** argv) {
         "tiled (one bed of K copies), separate (K beds, turned by the square's symmetries) or separate-same "
         "(K identical beds)")("pair-loop", po::value(&pairLoopName)->default_value(pairLoopName),
                               "automatic (timed now and then, the faster runs), rows or branch-free");
-    po::variables_map arguments;
     try {
-        po::store(po::parse_command_line(argc, argv, options), arguments);
-        po::notify(arguments);
-        if (arguments.count("help")) {
-            std::cout << options << "\n";
+        if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;
         }
         Layout layout = Layout::tiled;

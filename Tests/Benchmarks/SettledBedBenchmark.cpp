@@ -30,6 +30,8 @@
 #include "Interactions/ContactKernels.h"
 #include "Particles/RandomInsertion.h"
 
+#include "BenchmarkOptions.h"
+
 #include <boost/program_options.hpp>
 
 #include <algorithm>
@@ -347,17 +349,13 @@ int main(int argc, char** argv) {
         po::value(&settings.frictionlessSettle)->default_value(settings.frictionlessSettle),
         "simulated time [s] the frictionless variant settles anew before its first timing (without friction "
         "the bed is not at rest); the result is cached as <bed>-frictionless.restart");
-    po::variables_map arguments;
     try {
-        po::store(po::parse_command_line(argc, argv, options), arguments);
-        po::notify(arguments);
+        if (parseOptionsOrPrintHelp(argc, argv, options)) {
+            return 0;
+        }
     } catch (const po::error& error) {
         std::cerr << "error: " << error.what() << "\n";
         return 2;
-    }
-    if (arguments.count("help")) {
-        std::cout << options << "\n";
-        return 0;
     }
     if (settings.repeats == 0 || settings.steps == 0) {
         std::cerr << "error: --steps and --repeats must be at least 1\n";
