@@ -4,7 +4,11 @@
 
 #include <boost/program_options.hpp>
 
+#include <initializer_list>
 #include <iostream>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 /// Parses the command line into the variables the options are bound to, and prints the options
 /// if --help is among them. Returns whether it printed them (the benchmark then exits). Throws
@@ -20,4 +24,19 @@ inline bool parseOptionsOrPrintHelp(int argc, char** argv,
         return true;
     }
     return false;
+}
+
+/// The value named `name` among `choices` (name, value); std::invalid_argument naming `option`
+/// and every allowed name otherwise.
+template <typename Value>
+Value namedChoice(const std::string& option, const std::string& name,
+                  std::initializer_list<std::pair<const char*, Value>> choices) {
+    std::string allowed;
+    for (const auto& [choiceName, value] : choices) {
+        if (name == choiceName) {
+            return value;
+        }
+        allowed += (allowed.empty() ? "" : ", ") + std::string(choiceName);
+    }
+    throw std::invalid_argument(option + " must be one of " + allowed + ", not '" + name + "'");
 }

@@ -299,24 +299,14 @@ int main(int argc, char** argv) {
         if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;
         }
-        Layout layout = Layout::tiled;
-        if (layoutName == "separate") {
-            layout = Layout::separate;
-        } else if (layoutName == "separate-same") {
-            layout = Layout::separateSame;
-        } else if (layoutName != "tiled") {
-            throw std::invalid_argument("--layout must be tiled, separate or separate-same, not '" +
-                                        layoutName + "'");
-        }
-        PairLoop pairLoop = PairLoop::automatic;
-        if (pairLoopName == "rows") {
-            pairLoop = PairLoop::rows;
-        } else if (pairLoopName == "branch-free") {
-            pairLoop = PairLoop::branchFree;
-        } else if (pairLoopName != "automatic") {
-            throw std::invalid_argument("--pair-loop must be automatic, rows or branch-free, not '" +
-                                        pairLoopName + "'");
-        }
+        const Layout layout = namedChoice<Layout>("--layout", layoutName,
+                                                  {{"tiled", Layout::tiled},
+                                                   {"separate", Layout::separate},
+                                                   {"separate-same", Layout::separateSame}});
+        const PairLoop pairLoop = namedChoice<PairLoop>("--pair-loop", pairLoopName,
+                                                        {{"automatic", PairLoop::automatic},
+                                                         {"rows", PairLoop::rows},
+                                                         {"branch-free", PairLoop::branchFree}});
         const RestartData bed = readRestartFile(bedFile);
         // The last five columns tell how much of the bed is at rest and what the force loop walks:
         // contacts per particle (pair and wall contacts after the timed steps), the mean kinetic
