@@ -52,6 +52,22 @@ void LinkedCellGrid::build(const std::vector<Vec3>& positions, double minimumCel
         dims_[d] = static_cast<int>(std::floor(extent[d] / cellSize_)) + 1;
     }
     const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+    // Number the cells with the axis of most cells slowest (ties: z, then y), the other two in
+    // the order z, y, x. A cell's neighbours then lie within about one cross-section of the grid
+    // across that axis: in a bed long in x, a few hundred particles away instead of a whole
+    // horizontal layer, so a particle's partners are still in the cache when its own row comes.
+    std::array<std::size_t, 3> slowestFirst{2, 1, 0};
+    std::size_t longest = 2;
+    for (std::size_t axis : {std::size_t{1}, std::size_t{0}}) {
+        if (dims_[axis] > dims_[longest]) {
+            longest = axis;
+        }
+    }
+    std::rotate(slowestFirst.begin(), std::find(slowestFirst.begin(), slowestFirst.end(), longest),
+                std::find(slowestFirst.begin(), slowestFirst.end(), longest) + 1);
+    strides_[slowestFirst[2]] = 1;
+    strides_[slowestFirst[1]] = static_cast<std::size_t>(dims_[slowestFirst[2]]);
+    strides_[slowestFirst[0]] = strides_[slowestFirst[1]] * static_cast<std::size_t>(dims_[slowestFirst[1]]);
 
     // Counting sort of the particles by cell.
     cellStart_.assign(cells + 1, 0);

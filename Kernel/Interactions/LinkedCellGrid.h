@@ -55,20 +55,26 @@ public:
     std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
     /// The cells' edge length [m].
     double cellSize() const { return cellSize_; }
-    /// Particles ordered by cell (the permutation a locality sort would apply).
+    /// Particles ordered by cell (the permutation a locality sort would apply). The cells are
+    /// numbered with the axis of most cells slowest, then the others in the order z, y, x (x
+    /// fastest; a tall column: z, y, x): neighbouring cells then lie at most about one
+    /// cross-section of the grid apart in this order.
+    /// (Performance.md, "The long axis slowest".)
     const std::vector<std::uint32_t>& particlesByCell() const { return cellParticles_; }
 
 private:
     std::size_t linearIndex(int x, int y, int z) const {
-        return (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + x;
+        return static_cast<std::size_t>(x) * strides_[0] + static_cast<std::size_t>(y) * strides_[1] +
+               static_cast<std::size_t>(z) * strides_[2];
     }
 
     Vec3 lower_ = Vec3::Zero();
     double cellSize_ = 1.0;
     double inverseCellSize_ = 1.0;
     std::array<int, 3> dims_{1, 1, 1};
-    std::vector<std::uint32_t> cellStart_;     ///< cellCount + 1 offsets into cellParticles_
-    std::vector<std::uint32_t> cellParticles_; ///< particle indices, grouped by cell
+    std::array<std::size_t, 3> strides_{1, 1, 1}; ///< of the cell index along x, y and z
+    std::vector<std::uint32_t> cellStart_;        ///< cellCount + 1 offsets into cellParticles_
+    std::vector<std::uint32_t> cellParticles_;    ///< particle indices, grouped by cell
     std::vector<std::uint32_t> cellOfParticle_;
 };
 

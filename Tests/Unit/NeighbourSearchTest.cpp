@@ -286,3 +286,38 @@ TEST_P(NeighbourSearchTest, ListsStayCompleteWhileParticlesMove) {
 
 INSTANTIATE_TEST_SUITE_P(NeighbourSearch, NeighbourSearchTest, ::testing::Values(0.0, 0.05, 0.5),
                          polydispersityName);
+
+TEST(LinkedCellOrder, TheLongestAxisIsNumberedSlowestAndNeighboursAreStillFound) {
+    // Boxes 24 cells long along x, y or z and 3 across: the cells are numbered with the long axis
+    // slowest, so particlesByCell walks the long axis in order; and forEachNearby still visits
+    // every particle closer than a cell (brute force), whatever axis is slowest.
+    RandomGenerator random(7);
+    const double cell = 1.0;
+    for (int longAxis = 0; longAxis < 3; ++longAxis) {
+        std::vector<Vec3> positions;
+        for (int k = 0; k < 600; ++k) {
+            Vec3 x(random.uniform(0.0, 3.0), random.uniform(0.0, 3.0), random.uniform(0.0, 3.0));
+            x[longAxis] = random.uniform(0.0, 24.0);
+            positions.push_back(x);
+        }
+        LinkedCellGrid grid;
+        grid.build(positions, cell);
+        const auto& order = grid.particlesByCell();
+        ASSERT_EQ(order.size(), positions.size());
+        for (std::size_t k = 1; k < order.size(); ++k) {
+            EXPECT_LE(grid.cellOf(positions[order[k - 1]])[static_cast<std::size_t>(longAxis)],
+                      grid.cellOf(positions[order[k]])[static_cast<std::size_t>(longAxis)])
+                << "long axis " << longAxis << ", place " << k;
+        }
+        for (std::size_t i = 0; i < positions.size(); ++i) {
+            std::set<std::uint32_t> found;
+            grid.forEachNearby(positions[i], [&](std::uint32_t j) { found.insert(j); });
+            for (std::size_t j = 0; j < positions.size(); ++j) {
+                if ((positions[i] - positions[j]).norm() < grid.cellSize()) {
+                    EXPECT_TRUE(found.count(static_cast<std::uint32_t>(j)))
+                        << "long axis " << longAxis << ": " << j << " not near " << i;
+                }
+            }
+        }
+    }
+}
