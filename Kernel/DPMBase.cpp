@@ -214,6 +214,24 @@ void DPMBase::timeStep() {
     }
     flushSubnormalsToZero();
     actionsBeforeTimeStep();
+    advanceOneStep(false);
+    actionsAfterTimeStep();
+}
+
+void DPMBase::quietTimeSteps(std::uint64_t count) {
+    if (!initialized_) {
+        initialize();
+    }
+    flushSubnormalsToZero();
+    for (std::uint64_t k = 0; k < count; ++k) {
+        // The stability check reads whole-step velocities and overlaps: its step moves nothing ahead.
+        const std::uint64_t thisStep = step_ + 1;
+        const bool checkDue = stabilityCheckInterval_ > 0 && thisStep % stabilityCheckInterval_ == 0;
+        advanceOneStep(k + 1 < count && !checkDue);
+    }
+}
+
+void DPMBase::advanceOneStep(bool moveNextStepAhead) {
     const double half = 0.5 * timeStep_;
     // The walls' half kick and drift first: they do not depend on the particles' drift, and the
     // skin check after it needs both.
@@ -235,14 +253,14 @@ void DPMBase::timeStep() {
         },
         [this, half](std::size_t begin, std::size_t end) {
             kickParticleRange(particles_, half, rotation_, begin, end);
-        });
+        },
+        moveNextStepAhead);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(half);
     }
     if (stabilityCheckInterval_ > 0 && step_ % stabilityCheckInterval_ == 0) {
         checkStability();
     }
-    actionsAfterTimeStep();
 }
 
 void DPMBase::checkStability() {

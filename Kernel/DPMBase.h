@@ -94,6 +94,13 @@ public:
     bool isInitialized() const { return initialized_; }
     /// One velocity-Verlet step, with the before/after hooks. Throws NumericalInstability.
     void timeStep();
+    /// `count` velocity-Verlet steps with no hook between them (no actionsBeforeTimeStep or
+    /// actionsAfterTimeStep, no output): the trajectory is the same bit for bit as `count` calls
+    /// of timeStep() in a scene whose hooks do nothing. On one thread each step's force loop
+    /// then also does the next step's first half kick and drift, chunk by chunk, instead of a
+    /// pass of its own; the particles are at a whole step again when the call returns (and after a
+    /// NumericalInstability, half a step ahead). Throws NumericalInstability.
+    void quietTimeSteps(std::uint64_t count);
 
     // ---- Hooks for drivers ----
     /// Creates the scene: species, walls and particles (and CSV columns, domain). Called once, by
@@ -209,6 +216,9 @@ protected:
 private:
     /// The time loop of both solve()s; `observer` (may be null) sees every step.
     int runTimeLoop(RunObserver* observer);
+    /// One step without the hooks; with `moveNextStepAhead`, its force loop also moves the
+    /// particles for the next step (InteractionHandler::moveAndComputeForces).
+    void advanceOneStep(bool moveNextStepAhead);
     void checkStability();
 
     std::optional<Config> config_;

@@ -255,12 +255,21 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
     const PairLoopTiming timing = startPairLoop();
     if (threads_ > 1) {
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, false, nullptr, afterForces);
-    } else if (species.anyFriction()) {
-        computeForcesInChunks<true>(particles, walls, species, gravity, timeStep, afterForces);
     } else {
-        computeForcesInChunks<false>(particles, walls, species, gravity, timeStep, afterForces);
+        computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces, nullptr);
     }
     finishPairLoop(timing);
+}
+
+void InteractionHandler::computeForcesOnOneThread(ParticleHandler& particles, WallHandler& walls,
+                                                  const SpeciesHandler& species, const Vec3& gravity,
+                                                  double timeStep, const ParticleRangeAction& afterForces,
+                                                  const ParticleRangeMove* nextStepMove) {
+    if (species.anyFriction()) {
+        computeForcesInChunks<true>(particles, walls, species, gravity, timeStep, afterForces, nextStepMove);
+    } else {
+        computeForcesInChunks<false>(particles, walls, species, gravity, timeStep, afterForces, nextStepMove);
+    }
 }
 
 void InteractionHandler::computeForcesOnThreads(ParticleHandler& particles, WallHandler& walls,
@@ -279,7 +288,8 @@ void InteractionHandler::computeForcesOnThreads(ParticleHandler& particles, Wall
 void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHandler& walls,
                                               const SpeciesHandler& species, const Vec3& gravity,
                                               double timeStep, bool renumber, const ParticleRangeMove& move,
-                                              const ParticleRangeAction& afterForces) {
+                                              const ParticleRangeAction& afterForces,
+                                              bool moveNextStepAhead) {
     if (threads_ > 1) {
         // The step's move and rebuild run in the same job as the forces, so they are timed too; a
         // step that rebuilt is not counted.
@@ -288,7 +298,8 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
         finishPairLoop(timing);
         return;
     }
-    const DisplacementCheck moved = move(0, particles.size());
+    const DisplacementCheck moved = movedAhead_ ? *movedAhead_ : move(0, particles.size());
+    movedAhead_.reset();
     if (moved.nonFinite) {
         throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
     }
@@ -296,7 +307,10 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
         sortParticlesByCell(particles);
     }
     rebuildIfNeeded(particles, walls, moved.maxSquared);
-    computeForces(particles, walls, species, gravity, timeStep, afterForces);
+    const PairLoopTiming timing = startPairLoop();
+    computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces,
+                             moveNextStepAhead ? &move : nullptr);
+    finishPairLoop(timing);
 }
 
 static_assert(InteractionHandler::defaultForceChunk % wallSumBlock == 0,
@@ -320,12 +334,17 @@ void InteractionHandler::setForceChunk(std::uint32_t particles) {
 // done its forces are final, since a row adds only to its own particle and to higher-numbered
 // partners. Gravity is set just ahead of the rows, up to the list's longest reach beyond the
 // chunk. A wide bed no longer streams its particles from memory once for the pairs, once per wall
-// and once for the kick (Performance.md, "One pass over a wide bed").
+// and once for the kick (Performance.md, "One pass over a wide bed"). In quiet steps the next
+// step's first half kick and drift (nextStepMove) follow the kick, chunk by chunk: no later row
+// reads the chunk's particles, and the skin check needs all of them only before the next step's
+// forces (Performance.md, "The next step's drift in this step's loop").
 template <bool Friction>
 void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallHandler& walls,
                                                const SpeciesHandler& species, const Vec3& gravity,
-                                               double timeStep, const ParticleRangeAction& afterForces) {
+                                               double timeStep, const ParticleRangeAction& afterForces,
+                                               const ParticleRangeMove* nextStepMove) {
     const auto n = static_cast<std::uint32_t>(particles.size());
+    DisplacementCheck movedAhead;
     wallSums_.resize(walls.size());
     for (WallBlockSums& sums : wallSums_) {
         sums.resize(n);
@@ -350,10 +369,18 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
         if (afterForces) {
             afterForces(begin, end);
         }
+        if (nextStepMove) {
+            const DisplacementCheck moved = (*nextStepMove)(begin, end);
+            movedAhead.maxSquared = std::max(movedAhead.maxSquared, moved.maxSquared);
+            movedAhead.nonFinite = movedAhead.nonFinite || moved.nonFinite;
+        }
     }
     for (std::size_t w = 0; w < walls.size(); ++w) {
         walls[w].resetForce();
         walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
+    }
+    if (nextStepMove) {
+        movedAhead_ = movedAhead;
     }
 }
 

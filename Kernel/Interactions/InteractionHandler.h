@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace janssen {
@@ -142,9 +143,18 @@ public:
     /// by cell if `renumber` (sortParticlesByCell) and a rebuild if rebuildIfNeeded asks for one,
     /// on one thread; then computeForces' work with `afterForces`. The walls must have moved
     /// already. Throws NumericalInstability, computing no forces, if a position is not finite.
+    ///
+    /// `moveNextStepAhead` (one thread only; ignored on several): the force loop also applies
+    /// `move` to each chunk right after `afterForces`, while the chunk is in the cache, as the
+    /// next step's first half kick and drift; the next call then skips its move. The particles
+    /// are then between steps (positions of the next step, half-step velocities) until that call,
+    /// so nothing may read or change them in between (DPMBase::quietTimeSteps).
     void moveAndComputeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                               const Vec3& gravity, double timeStep, bool renumber,
-                              const ParticleRangeMove& move, const ParticleRangeAction& afterForces);
+                              const ParticleRangeMove& move, const ParticleRangeAction& afterForces,
+                              bool moveNextStepAhead = false);
+    /// True while the particles have been moved ahead for the next step (see moveAndComputeForces).
+    bool movedAhead() const { return movedAhead_.has_value(); }
 
     /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
@@ -178,7 +188,12 @@ public:
 private:
     template <bool Friction>
     void computeForcesInChunks(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
-                               const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces);
+                               const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces,
+                               const ParticleRangeMove* nextStepMove);
+    void computeForcesOnOneThread(ParticleHandler& particles, WallHandler& walls,
+                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                  const ParticleRangeAction& afterForces,
+                                  const ParticleRangeMove* nextStepMove);
     template <bool Friction>
     void computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species, double timeStep,
                                  std::uint32_t begin, std::uint32_t end);
@@ -264,6 +279,8 @@ private:
     std::vector<double> wallOffsetAtBuild_; ///< n . origin of each wall at the last build
     std::vector<StoredSpring> pendingPairSprings_;
     std::vector<StoredSpring> pendingWallSprings_;
+    /// How far the particles moved in the next step's move, done ahead by the last force loop.
+    std::optional<DisplacementCheck> movedAhead_;
 };
 
 template <class Visitor>

@@ -9,7 +9,11 @@
 ///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
 ///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
-///     [--pair-loop automatic|rows|branch-free]
+///     [--pair-loop automatic|rows|branch-free] [--stepping quiet|single]
+///
+/// `--stepping quiet` (the default) takes each repeat's steps in one DPMBase::quietTimeSteps call
+/// (no output runs between them, and the next step's drift is done in this step's force loop);
+/// `single` calls timeStep() once per step, as a driver with per-step hooks does.
 ///
 /// The machine's speed drifts by tens of per cent between minutes, and a size's repeats run
 /// within the same minute or two: `--interleave` keeps every size in memory and runs one repeat of
@@ -198,12 +202,22 @@ SizeCase prepareSize(const RestartData& bed, std::size_t copies, unsigned thread
     return size;
 }
 
+/// How the timed steps are taken: one timeStep() at a time, or all of a repeat in one
+/// quietTimeSteps() (no hooks between them; the next step's drift in this step's force loop).
+enum class Stepping { single, quiet };
+
 /// Times one repeat of `steps` steps (of every bed of the size, in turn).
-void timeRepeat(SizeCase& size, std::size_t steps) {
+void timeRepeat(SizeCase& size, std::size_t steps, Stepping stepping) {
     const auto start = std::chrono::steady_clock::now();
-    for (std::size_t s = 0; s < steps; ++s) {
+    if (stepping == Stepping::quiet) {
         for (auto& tiled : size.beds) {
-            tiled->timeStep();
+            tiled->quietTimeSteps(steps);
+        }
+    } else {
+        for (std::size_t s = 0; s < steps; ++s) {
+            for (auto& tiled : size.beds) {
+                tiled->timeStep();
+            }
         }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -277,6 +291,7 @@ int main(int argc, char** argv) {
     bool interleave = false;
     std::string layoutName = "tiled";
     std::string pairLoopName = "automatic";
+    std::string steppingName = "quiet";
     po::options_description options("scaling-benchmark options");
     options.add_options()("help", "show this help")("bed", po::value(&bedFile)->default_value(bedFile),
                                                     "settled bed written by settled-bed-benchmark")(
@@ -294,7 +309,9 @@ int main(int argc, char** argv) {
         "layout", po::value(&layoutName)->default_value(layoutName),
         "tiled (one bed of K copies), separate (K beds, turned by the square's symmetries) or separate-same "
         "(K identical beds)")("pair-loop", po::value(&pairLoopName)->default_value(pairLoopName),
-                              "automatic (timed now and then, the faster runs), rows or branch-free");
+                              "automatic (timed now and then, the faster runs), rows or branch-free")(
+        "stepping", po::value(&steppingName)->default_value(steppingName),
+        "quiet (each repeat's steps in one quietTimeSteps call) or single (one timeStep call per step)");
     try {
         if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;
@@ -307,6 +324,8 @@ int main(int argc, char** argv) {
                                                         {{"automatic", PairLoop::automatic},
                                                          {"rows", PairLoop::rows},
                                                          {"branch-free", PairLoop::branchFree}});
+        const Stepping stepping = namedChoice<Stepping>(
+            "--stepping", steppingName, {{"quiet", Stepping::quiet}, {"single", Stepping::single}});
         const RestartData bed = readRestartFile(bedFile);
         // The last five columns tell how much of the bed is at rest and what the force loop walks:
         // contacts per particle (pair and wall contacts after the timed steps), the mean kinetic
@@ -321,7 +340,7 @@ int main(int argc, char** argv) {
                 const double memoryBefore = peakResidentBytes();
                 SizeCase size = prepareSize(bed, copies, threads, sortInterval, warmup, layout, pairLoop);
                 for (std::size_t r = 0; r < repeats; ++r) {
-                    timeRepeat(size, steps);
+                    timeRepeat(size, steps, stepping);
                 }
                 // The peak only grows; a case smaller than an earlier one shows 0 (run sizes in
                 // increasing order).
@@ -338,7 +357,7 @@ int main(int argc, char** argv) {
         }
         for (std::size_t r = 0; r < repeats; ++r) {
             for (SizeCase& size : all) {
-                timeRepeat(size, steps);
+                timeRepeat(size, steps, stepping);
             }
         }
         for (const SizeCase& size : all) {

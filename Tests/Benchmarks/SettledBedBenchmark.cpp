@@ -15,7 +15,9 @@
 /// times the largest diameter instead of 0.1; `--compare skin0.1,skin0.05` with `--wall-velocity`
 /// measures the trade of list length against rebuilds) or `chunk<N>` (the force loops in
 /// chunks of N particles, a multiple of 64, instead of 2048) or `rows` / `branchfree` (that pair
-/// loop instead of the automatic choice, PairLoopChooser.h). Besides each variant's median, it
+/// loop instead of the automatic choice, PairLoopChooser.h) or `quiet` (each repeat's steps in
+/// one DPMBase::quietTimeSteps call: the next step's drift in this step's force loop; the other
+/// variants call timeStep() once per step). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
 /// (`--compare threads1,threads2` measures what a second thread gives).
@@ -82,6 +84,7 @@ struct Variant {
     double skinFraction = 0.0;               ///< Verlet skin / largest diameter; 0 = the default
     std::uint32_t forceChunk = 0;            ///< particles per chunk of the force loops; 0 = the default
     PairLoop pairLoop = PairLoop::automatic; ///< the pair loop (PairLoopChooser.h)
+    bool quiet = false;                      ///< a repeat's steps in one quietTimeSteps call
 };
 
 const char* pairLoopName(PairLoop loop) {
@@ -139,6 +142,8 @@ Variant parseVariant(const std::string& name) {
         variant.pairLoop = PairLoop::rows;
     } else if (name == "branchfree") {
         variant.pairLoop = PairLoop::branchFree;
+    } else if (name == "quiet") {
+        variant.quiet = true;
     } else if (name.rfind("chunk", 0) == 0) {
         variant.forceChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
         if (variant.forceChunk % wallSumBlock != 0) {
@@ -146,8 +151,9 @@ Variant parseVariant(const std::string& name) {
                                         std::to_string(wallSumBlock) + " particles");
         }
     } else {
-        throw std::invalid_argument("unknown variant '" + name +
-                                    "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>)");
+        throw std::invalid_argument(
+            "unknown variant '" + name +
+            "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>, rows, branchfree, quiet)");
     }
     return variant;
 }
@@ -338,9 +344,9 @@ int main(int argc, char** argv) {
         "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps), "
         "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter), chunk<N> (force "
         "loops in chunks of N particles, a multiple of 64), rows / branchfree (that pair loop, not the "
-        "automatic "
-        "choice)")("scratch", po::value(&settings.scratch)->default_value(settings.scratch),
-                   "folder for the vtk<N> variants' frames")(
+        "automatic choice), quiet (a repeat's steps in one quietTimeSteps call)")(
+        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
+        "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
         "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
@@ -505,15 +511,19 @@ int main(int argc, char** argv) {
             PaperBed& sim = *run.bed;
             const std::size_t rebuildsBefore = sim.interactions().rebuildCount();
             const auto start = std::chrono::steady_clock::now();
-            for (std::size_t s = 0; s < settings.steps; ++s) {
-                sim.timeStep();
-                if (run.vtk && sim.step() % run.variant.vtkEvery == 0) {
-                    run.vtk->writeFrame(sim.time(), sim.particles(), sim.walls(), clipBox);
-                    ++run.outputs;
-                }
-                if (run.cg && sim.step() % run.variant.cgEvery == 0) {
-                    checksum += run.cg->evaluate(sim)[50].stress()(2, 2);
-                    ++run.outputs;
+            if (run.variant.quiet) {
+                sim.quietTimeSteps(settings.steps); // a variant of its own: no output between the steps
+            } else {
+                for (std::size_t s = 0; s < settings.steps; ++s) {
+                    sim.timeStep();
+                    if (run.vtk && sim.step() % run.variant.vtkEvery == 0) {
+                        run.vtk->writeFrame(sim.time(), sim.particles(), sim.walls(), clipBox);
+                        ++run.outputs;
+                    }
+                    if (run.cg && sim.step() % run.variant.cgEvery == 0) {
+                        checksum += run.cg->evaluate(sim)[50].stress()(2, 2);
+                        ++run.outputs;
+                    }
                 }
             }
             const double seconds =

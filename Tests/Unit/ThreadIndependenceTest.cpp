@@ -2,13 +2,15 @@
 // of them moving) run with 1 and 2 threads gives the same trajectory bit for bit. Nor on the
 // Verlet skin, which changes only how many non-touching pairs the lists hold and how often they
 // are rebuilt (SkinIndependence below), nor on the chunks of the force loops
-// (ChunkIndependence).
+// (ChunkIndependence), nor on whether the steps run quietly, the next step's drift done in this
+// step's force loop (QuietSteps).
 
 #include "DPMBase.h"
 #include "Particles/RandomInsertion.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -283,4 +285,77 @@ TEST(ChunkIndependence, AChunkThatIsNotAMultipleOfTheWallSumBlockIsRefused) {
     EXPECT_THROW(handler.setForceChunk(0), std::invalid_argument);
     EXPECT_THROW(handler.setForceChunk(100), std::invalid_argument);
     EXPECT_NO_THROW(handler.setForceChunk(128));
+}
+
+TEST(QuietSteps, QuietStretchesGiveTheBitsOfSingleSteps) {
+    // DPMBase::quietTimeSteps does each step's first half kick and drift in the previous step's
+    // force loop, chunk by chunk. Same sums in the same order, so stretches of 1 to 1500 steps
+    // (crossing the stability checks every 1000 steps, renumberings every 500 and list rebuilds),
+    // with chunks of 64 (seven for 400 grains) and the default, with and without friction, on one
+    // thread and two (which moves nothing ahead), must give the single steps' bits.
+    for (const bool friction : {true, false}) {
+        Pour single(1, 500, friction), quiet(1, 500, friction), quietChunksOf64(1, 500, friction),
+            quietTwo(2, 500, friction);
+        quietChunksOf64.interactions().setForceChunk(64);
+        const std::vector<std::uint64_t> stretches{1, 2, 7, 250, 1500, 999, 1, 1240};
+        std::uint64_t total = 0;
+        for (const std::uint64_t stretch : stretches) {
+            for (std::uint64_t k = 0; k < stretch; ++k) {
+                single.timeStep();
+            }
+            for (Pour* run : {&quiet, &quietChunksOf64, &quietTwo}) {
+                run->quietTimeSteps(stretch);
+                EXPECT_FALSE(run->interactions().movedAhead()) << "a stretch ends at a whole step";
+            }
+            total += stretch;
+        }
+        ASSERT_EQ(single.step(), total);
+        EXPECT_GT(single.contactStatistics().particleContacts, 100u);
+        EXPECT_GT(single.interactions().rebuildCount(), 5u);
+        for (const Pour* run : {&quiet, &quietChunksOf64, &quietTwo}) {
+            EXPECT_EQ(run->step(), total);
+            EXPECT_EQ(run->interactions().rebuildCount(), single.interactions().rebuildCount());
+            expectSameState(single, *run);
+        }
+    }
+}
+
+TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
+    // The contract of moveAndComputeForces(..., moveNextStepAhead): the force loop applies the
+    // move to ranges that cover every particle once, each after its kick; the next call then
+    // skips its own move and uses the displacement measured ahead.
+    Pour pour(1);
+    pour.interactions().setForceChunk(64);
+    pour.initialize();
+    const std::size_t n = pour.particles().size();
+    std::vector<int> moves(n, 0), kicks(n, 0);
+    bool aheadAfterKick = true; // each particle's move for the next step comes after its kick
+    auto move = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            if (moves[i] == 1) {
+                aheadAfterKick = aheadAfterKick && kicks[i] == 1;
+            }
+            ++moves[i];
+        }
+        return DisplacementCheck{};
+    };
+    auto kick = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            ++kicks[i];
+        }
+    };
+    InteractionHandler& handler = pour.interactions();
+    const Vec3 gravity = pour.gravity();
+    handler.moveAndComputeForces(pour.particles(), pour.walls(), pour.species(), gravity, 1e-5, false, move,
+                                 kick, true);
+    EXPECT_TRUE(handler.movedAhead());
+    EXPECT_EQ(std::count(moves.begin(), moves.end(), 2), static_cast<std::ptrdiff_t>(n))
+        << "the call's own move, then the next step's in the force loop";
+    handler.moveAndComputeForces(pour.particles(), pour.walls(), pour.species(), gravity, 1e-5, false, move,
+                                 kick, false);
+    EXPECT_FALSE(handler.movedAhead());
+    EXPECT_EQ(std::count(moves.begin(), moves.end(), 2), static_cast<std::ptrdiff_t>(n))
+        << "the second call's move was done ahead";
+    EXPECT_EQ(std::count(kicks.begin(), kicks.end(), 2), static_cast<std::ptrdiff_t>(n));
+    EXPECT_TRUE(aheadAfterKick);
 }
