@@ -164,35 +164,43 @@ struct SizeCase {
     }
 };
 
+/// How every bed of a run is set up.
+struct BedSettings {
+    unsigned threads = 1;
+    std::uint64_t sortInterval = 0; ///< renumber by cell before timing and every this many steps; 0: never
+    std::size_t warmup = 200;       ///< untimed steps
+    PairLoop pairLoop = PairLoop::automatic;
+    std::uint32_t forceChunk = InteractionHandler::defaultForceChunk; ///< particles per force-loop chunk
+};
+
 /// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
 /// runs the untimed warm-up steps.
-std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies, unsigned threads,
-                                     std::uint64_t sortInterval, std::size_t warmup, unsigned symmetry,
-                                     PairLoop pairLoop) {
+std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies, const BedSettings& settings,
+                                     unsigned symmetry) {
     auto tiled = std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0,
-                                            threads, symmetry);
-    tiled->interactions().setPairLoop(pairLoop);
+                                            settings.threads, symmetry);
+    tiled->interactions().setPairLoop(settings.pairLoop);
+    tiled->interactions().setForceChunk(settings.forceChunk);
     tiled->initialize();
-    if (sortInterval > 0) {
-        tiled->setSortInterval(sortInterval);
+    if (settings.sortInterval > 0) {
+        tiled->setSortInterval(settings.sortInterval);
         tiled->interactions().sortParticlesByCell(tiled->particles());
     }
-    for (std::size_t s = 0; s < warmup; ++s) {
+    for (std::size_t s = 0; s < settings.warmup; ++s) {
         tiled->timeStep();
     }
     return tiled;
 }
 
 /// Builds a size: one bed of `copies` copies, or (separate layouts) `copies` beds of one.
-SizeCase prepareSize(const RestartData& bed, std::size_t copies, unsigned threads, std::uint64_t sortInterval,
-                     std::size_t warmup, Layout layout, PairLoop pairLoop) {
+SizeCase prepareSize(const RestartData& bed, std::size_t copies, const BedSettings& settings, Layout layout) {
     SizeCase size;
     if (layout == Layout::tiled || copies <= 1) {
-        size.beds.push_back(prepareBed(bed, copies, threads, sortInterval, warmup, 0, pairLoop));
+        size.beds.push_back(prepareBed(bed, copies, settings, 0));
     } else {
         for (std::size_t k = 0; k < copies; ++k) {
             const unsigned symmetry = layout == Layout::separate ? static_cast<unsigned>(k % 8) : 0;
-            size.beds.push_back(prepareBed(bed, 1, threads, sortInterval, warmup, symmetry, pairLoop));
+            size.beds.push_back(prepareBed(bed, 1, settings, symmetry));
         }
     }
     for (const auto& tiled : size.beds) {
@@ -285,9 +293,7 @@ int main(int argc, char** argv) {
     std::string copiesText = "0,1,3,10,32,100,316";
     std::size_t steps = 200;
     std::size_t repeats = 3;
-    std::size_t warmup = 200;
-    unsigned threads = 1;
-    std::uint64_t sortInterval = 0;
+    BedSettings settings;
     bool interleave = false;
     std::string layoutName = "tiled";
     std::string pairLoopName = "automatic";
@@ -299,10 +305,11 @@ int main(int argc, char** argv) {
         "comma-separated numbers of bed copies; 0 = the lowest 1000 grains of one bed")(
         "steps", po::value(&steps)->default_value(steps), "time steps per timed repeat")(
         "repeats", po::value(&repeats)->default_value(repeats),
-        "timed repeats per size")("warmup", po::value(&warmup)->default_value(warmup),
+        "timed repeats per size")("warmup", po::value(&settings.warmup)->default_value(settings.warmup),
                                   "untimed steps before timing (the seams settle)")(
-        "threads", po::value(&threads)->default_value(threads), "threads of the force loops")(
-        "sort-interval", po::value(&sortInterval)->default_value(sortInterval),
+        "threads", po::value(&settings.threads)->default_value(settings.threads),
+        "threads of the force loops")(
+        "sort-interval", po::value(&settings.sortInterval)->default_value(settings.sortInterval),
         "renumber the particles by cell before timing and every this many steps (0: never)")(
         "interleave", po::bool_switch(&interleave),
         "keep all sizes in memory and run one repeat of each in turn (all share the machine's drift)")(
@@ -311,7 +318,9 @@ int main(int argc, char** argv) {
         "(K identical beds)")("pair-loop", po::value(&pairLoopName)->default_value(pairLoopName),
                               "automatic (timed now and then, the faster runs), rows or branch-free")(
         "stepping", po::value(&steppingName)->default_value(steppingName),
-        "quiet (each repeat's steps in one quietTimeSteps call) or single (one timeStep call per step)");
+        "quiet (each repeat's steps in one quietTimeSteps call) or single (one timeStep call per step)")(
+        "chunk", po::value(&settings.forceChunk)->default_value(settings.forceChunk),
+        "particles per chunk of the force loops (a multiple of 64)");
     try {
         if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;
@@ -320,10 +329,10 @@ int main(int argc, char** argv) {
                                                   {{"tiled", Layout::tiled},
                                                    {"separate", Layout::separate},
                                                    {"separate-same", Layout::separateSame}});
-        const PairLoop pairLoop = namedChoice<PairLoop>("--pair-loop", pairLoopName,
-                                                        {{"automatic", PairLoop::automatic},
-                                                         {"rows", PairLoop::rows},
-                                                         {"branch-free", PairLoop::branchFree}});
+        settings.pairLoop = namedChoice<PairLoop>("--pair-loop", pairLoopName,
+                                                  {{"automatic", PairLoop::automatic},
+                                                   {"rows", PairLoop::rows},
+                                                   {"branch-free", PairLoop::branchFree}});
         const Stepping stepping = namedChoice<Stepping>(
             "--stepping", steppingName, {{"quiet", Stepping::quiet}, {"single", Stepping::single}});
         const RestartData bed = readRestartFile(bedFile);
@@ -338,7 +347,7 @@ int main(int argc, char** argv) {
         if (!interleave) {
             for (std::size_t copies : sizes) {
                 const double memoryBefore = peakResidentBytes();
-                SizeCase size = prepareSize(bed, copies, threads, sortInterval, warmup, layout, pairLoop);
+                SizeCase size = prepareSize(bed, copies, settings, layout);
                 for (std::size_t r = 0; r < repeats; ++r) {
                     timeRepeat(size, steps, stepping);
                 }
@@ -352,7 +361,7 @@ int main(int argc, char** argv) {
         std::vector<SizeCase> all;
         for (std::size_t copies : sizes) {
             const double memoryBefore = peakResidentBytes();
-            all.push_back(prepareSize(bed, copies, threads, sortInterval, warmup, layout, pairLoop));
+            all.push_back(prepareSize(bed, copies, settings, layout));
             all.back().bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / all.back().n;
         }
         for (std::size_t r = 0; r < repeats; ++r) {
