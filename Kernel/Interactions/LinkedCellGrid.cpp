@@ -56,15 +56,19 @@ void LinkedCellGrid::build(const std::vector<Vec3>& positions, double minimumCel
     // the order z, y, x. A cell's neighbours then lie within about one cross-section of the grid
     // across that axis: in a bed long in x, a few hundred particles away instead of a whole
     // horizontal layer, so a particle's partners are still in the cache when its own row comes.
-    std::array<std::size_t, 3> slowestFirst{2, 1, 0};
     std::size_t longest = 2;
     for (std::size_t axis : {std::size_t{1}, std::size_t{0}}) {
         if (dims_[axis] > dims_[longest]) {
             longest = axis;
         }
     }
-    std::rotate(slowestFirst.begin(), std::find(slowestFirst.begin(), slowestFirst.end(), longest),
-                std::find(slowestFirst.begin(), slowestFirst.end(), longest) + 1);
+    std::array<std::size_t, 3> slowestFirst{longest, 0, 0};
+    std::size_t place = 1;
+    for (std::size_t axis : {std::size_t{2}, std::size_t{1}, std::size_t{0}}) {
+        if (axis != longest) {
+            slowestFirst[place++] = axis;
+        }
+    }
     strides_[slowestFirst[2]] = 1;
     strides_[slowestFirst[1]] = static_cast<std::size_t>(dims_[slowestFirst[2]]);
     strides_[slowestFirst[0]] = strides_[slowestFirst[1]] * static_cast<std::size_t>(dims_[slowestFirst[1]]);
