@@ -5,6 +5,13 @@
 
 // The block functions are compiled for SSE2, AVX2 and AVX-512 (Math/VectorClones.h).
 //
+// With friction each block takes two passes: the vector loop evaluates every contact as if it sticks,
+// and the Coulomb pass then corrects the few whose sticking force exceeds the limit, lane by lane
+// (CoulombLanes in ContactBlocks.h). The limit's square root and four divisions are then paid
+// only where a contact slides; on a processor with slow vector division (the 2.6 GHz Xeon of
+// 2026-12-14) that was a tenth of the paper's bed's step. Each lane still performs exactly the
+// scalar kernel's operations, so the results keep their bits.
+//
 // The speed depends on GCC vectorising the two loops below (with two lanes instead of eight, the
 // settled bed ran at half the speed; Documentation/Performance.md). Small changes can stop it: folding the
 // shared frictional part of the pair and wall loops into one helper returning a struct did. After a change,
@@ -53,17 +60,22 @@ struct LawPerLane {
     double friction(std::size_t k) const { return lanes.slidingFriction[k]; }
 };
 
-/// The tangential force of TangentialSpring.h's tangentialForce for one lane, its branches as
-/// selects; (sx, sy, sz) is the spring, advanced in place.
+/// A lane's vector (x, y, z).
 struct LaneVector {
     double x, y, z;
 };
 
-[[gnu::always_inline]] inline LaneVector laneTangentialForce(double& sx, double& sy, double& sz, double nx,
-                                                             double ny, double nz, double vx, double vy,
-                                                             double vz, double stiffness, double damping,
-                                                             double coulombLimit, double timeStep) {
-    // Turn the spring into the tangent plane, keeping its length.
+/// The sticking part of TangentialSpring.h's tangentialForce for lane k, its branches as selects:
+/// the spring (b.springX[k], ...) turned into the tangent plane, keeping its length, and stretched
+/// by v_t dt; the force if the contact sticks, -k_t xi - gamma_t v_t, and what the Coulomb pass
+/// needs go to b.coulomb. Returns the sticking force.
+template <class Block>
+[[gnu::always_inline]] inline LaneVector
+laneStickingForce(Block& b, std::size_t k, double nx, double ny, double nz, double vx, double vy, double vz,
+                  double stiffness, double damping, double coulombLimit, double timeStep) {
+    double sx = b.springX[k];
+    double sy = b.springY[k];
+    double sz = b.springZ[k];
     const double lengthSquared = sx * sx + sy * sy + sz * sz;
     const double along = sx * nx + sy * ny + sz * nz;
     const double px = sx - along * nx;
@@ -76,24 +88,78 @@ struct LaneVector {
     sx = rotate ? (rescale ? px * restore : px) : sx;
     sy = rotate ? (rescale ? py * restore : py) : sy;
     sz = rotate ? (rescale ? pz * restore : pz) : sz;
-    // Stretch, then the trial force.
     sx = sx + vx * timeStep;
     sy = sy + vy * timeStep;
     sz = sz + vz * timeStep;
-    double fx = -stiffness * sx - damping * vx;
-    double fy = -stiffness * sy - damping * vy;
-    double fz = -stiffness * sz - damping * vz;
-    // Coulomb: on the limit, the spring is reset to the length that gives exactly the limit.
-    const double forceSquared = fx * fx + fy * fy + fz * fz;
-    const bool slides = forceSquared > coulombLimit * coulombLimit;
-    const double cut = coulombLimit / std::sqrt(forceSquared);
-    fx = slides ? fx * cut : fx;
-    fy = slides ? fy * cut : fy;
-    fz = slides ? fz * cut : fz;
-    sx = slides ? -(fx + damping * vx) / stiffness : sx;
-    sy = slides ? -(fy + damping * vy) / stiffness : sy;
-    sz = slides ? -(fz + damping * vz) / stiffness : sz;
-    return {fx, fy, fz};
+    b.springX[k] = sx;
+    b.springY[k] = sy;
+    b.springZ[k] = sz;
+    const double dampingX = damping * vx;
+    const double dampingY = damping * vy;
+    const double dampingZ = damping * vz;
+    const LaneVector force{-stiffness * sx - dampingX, -stiffness * sy - dampingY,
+                           -stiffness * sz - dampingZ};
+    CoulombLanes& c = b.coulomb;
+    c.stickingX[k] = force.x;
+    c.stickingY[k] = force.y;
+    c.stickingZ[k] = force.z;
+    c.dampingX[k] = dampingX;
+    c.dampingY[k] = dampingY;
+    c.dampingZ[k] = dampingZ;
+    c.stiffness[k] = stiffness;
+    c.limit[k] = coulombLimit;
+    const double forceSquared = force.x * force.x + force.y * force.y + force.z * force.z;
+    c.slides[k] = forceSquared > coulombLimit * coulombLimit ? 1.0 : 0.0;
+    return force;
+}
+
+/// The Coulomb limit of tangentialForce for lane k of a block whose sticking force exceeds it:
+/// the force is scaled back onto the limit and the spring reset to the length that gives exactly
+/// that force, xi = -(f_t + gamma_t v_t) / k_t. Returns the tangential force.
+template <class Block>
+[[gnu::always_inline]] inline LaneVector laneSlidingForce(Block& b, std::size_t k) {
+    const CoulombLanes& c = b.coulomb;
+    LaneVector force{c.stickingX[k], c.stickingY[k], c.stickingZ[k]};
+    const double forceSquared = force.x * force.x + force.y * force.y + force.z * force.z;
+    const double cut = c.limit[k] / std::sqrt(forceSquared);
+    force.x = force.x * cut;
+    force.y = force.y * cut;
+    force.z = force.z * cut;
+    b.springX[k] = -(force.x + c.dampingX[k]) / c.stiffness[k];
+    b.springY[k] = -(force.y + c.dampingY[k]) / c.stiffness[k];
+    b.springZ[k] = -(force.z + c.dampingZ[k]) / c.stiffness[k];
+    return force;
+}
+
+/// The lanes [0, count) whose sticking force exceeds the Coulomb limit, in increasing order;
+/// returns how many.
+[[gnu::always_inline]] inline std::size_t slidingLanes(const CoulombLanes& c, std::size_t count,
+                                                       std::uint8_t* lanes) {
+    std::size_t sliding = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+        lanes[sliding] = static_cast<std::uint8_t>(k);
+        sliding += c.slides[k] != 0.0 ? 1 : 0;
+    }
+    return sliding;
+}
+
+/// Force and torques of lane k from its normal force and tangential force (the pair loop's last
+/// lines, shared by its vector pass and the Coulomb pass).
+[[gnu::always_inline]] inline void storePairResult(PairContactBlock& b, std::size_t k, double normalForce,
+                                                   double nx, double ny, double nz, double armI, double armJ,
+                                                   const LaneVector& tangential) {
+    b.forceX[k] = normalForce * nx + tangential.x;
+    b.forceY[k] = normalForce * ny + tangential.y;
+    b.forceZ[k] = normalForce * nz + tangential.z;
+    const double leverX = ny * tangential.z - nz * tangential.y;
+    const double leverY = nz * tangential.x - nx * tangential.z;
+    const double leverZ = nx * tangential.y - ny * tangential.x;
+    b.torqueIX[k] = -(armI * leverX);
+    b.torqueIY[k] = -(armI * leverY);
+    b.torqueIZ[k] = -(armI * leverZ);
+    b.torqueJX[k] = -(armJ * leverX);
+    b.torqueJY[k] = -(armJ * leverY);
+    b.torqueJZ[k] = -(armJ * leverZ);
 }
 
 template <bool Friction, class Law>
@@ -119,22 +185,18 @@ template <bool Friction, class Law>
             const double vz = b.velocityDifferenceZ[k] - (wx * ny - wy * nx);
             const double normalVelocity = vx * nx + vy * ny + vz * nz;
             const double normalForce = law.stiffness * overlap - law.damping * normalVelocity;
-            const LaneVector tangential = laneTangentialForce(
-                b.springX[k], b.springY[k], b.springZ[k], nx, ny, nz, vx - normalVelocity * nx,
-                vy - normalVelocity * ny, vz - normalVelocity * nz, laws.stiffnessRatio(k) * law.stiffness,
+            const LaneVector sticking = laneStickingForce(
+                b, k, nx, ny, nz, vx - normalVelocity * nx, vy - normalVelocity * ny,
+                vz - normalVelocity * nz, laws.stiffnessRatio(k) * law.stiffness,
                 laws.dampingRatio(k) * law.damping, laws.friction(k) * std::abs(normalForce), timeStep);
-            b.forceX[k] = normalForce * nx + tangential.x;
-            b.forceY[k] = normalForce * ny + tangential.y;
-            b.forceZ[k] = normalForce * nz + tangential.z;
-            const double leverX = ny * tangential.z - nz * tangential.y;
-            const double leverY = nz * tangential.x - nx * tangential.z;
-            const double leverZ = nx * tangential.y - ny * tangential.x;
-            b.torqueIX[k] = -(armI * leverX);
-            b.torqueIY[k] = -(armI * leverY);
-            b.torqueIZ[k] = -(armI * leverZ);
-            b.torqueJX[k] = -(armJ * leverX);
-            b.torqueJY[k] = -(armJ * leverY);
-            b.torqueJZ[k] = -(armJ * leverZ);
+            storePairResult(b, k, normalForce, nx, ny, nz, armI, armJ, sticking);
+            CoulombLanes& c = b.coulomb;
+            c.normalForce[k] = normalForce;
+            c.normalX[k] = nx;
+            c.normalY[k] = ny;
+            c.normalZ[k] = nz;
+            c.armOfFirst[k] = armI;
+            c.armOfSecond[k] = armJ;
         } else {
             const double normalVelocity =
                 b.velocityDifferenceX[k] * nx + b.velocityDifferenceY[k] * ny + b.velocityDifferenceZ[k] * nz;
@@ -144,6 +206,48 @@ template <bool Friction, class Law>
             b.forceZ[k] = normalForce * nz;
         }
     }
+    if constexpr (Friction) {
+        // The Coulomb pass: the sliding contacts' forces, torques and springs replaced.
+        std::uint8_t lanes[PairContactBlock::capacity];
+        const std::size_t sliding = slidingLanes(b.coulomb, count, lanes);
+        for (std::size_t q = 0; q < sliding; ++q) {
+            const std::size_t k = lanes[q];
+            const CoulombLanes& c = b.coulomb;
+            storePairResult(b, k, c.normalForce[k], c.normalX[k], c.normalY[k], c.normalZ[k], c.armOfFirst[k],
+                            c.armOfSecond[k], laneSlidingForce(b, k));
+        }
+    }
+}
+
+/// The wall's torque about its origin for lane k, from the contact point x_i - a_i n and the force.
+[[gnu::always_inline]] inline void storeWallTorque(WallContactBlock& b, std::size_t k, double nx, double ny,
+                                                   double nz, double ox, double oy, double oz, double arm,
+                                                   double fx, double fy, double fz) {
+    const double rx = (b.positionX[k] - arm * nx) - ox;
+    const double ry = (b.positionY[k] - arm * ny) - oy;
+    const double rz = (b.positionZ[k] - arm * nz) - oz;
+    b.wallTorqueX[k] = ry * fz - rz * fy;
+    b.wallTorqueY[k] = rz * fx - rx * fz;
+    b.wallTorqueZ[k] = rx * fy - ry * fx;
+}
+
+/// Force, torque and wall torque of wall-contact lane k from its normal and tangential forces.
+[[gnu::always_inline]] inline void storeWallResult(WallContactBlock& b, std::size_t k, double normalForce,
+                                                   double nx, double ny, double nz, double ox, double oy,
+                                                   double oz, double arm, const LaneVector& tangential) {
+    const double fx = normalForce * nx + tangential.x;
+    const double fy = normalForce * ny + tangential.y;
+    const double fz = normalForce * nz + tangential.z;
+    b.forceX[k] = fx;
+    b.forceY[k] = fy;
+    b.forceZ[k] = fz;
+    const double leverX = ny * tangential.z - nz * tangential.y;
+    const double leverY = nz * tangential.x - nx * tangential.z;
+    const double leverZ = nx * tangential.y - ny * tangential.x;
+    b.torqueX[k] = -(arm * leverX);
+    b.torqueY[k] = -(arm * leverY);
+    b.torqueZ[k] = -(arm * leverZ);
+    storeWallTorque(b, k, nx, ny, nz, ox, oy, oz, arm, fx, fy, fz);
 }
 
 template <bool Friction, class Law>
@@ -162,9 +266,6 @@ template <bool Friction, class Law>
         const double overlap = b.overlap[k];
         const LaneLaw law = laws.normal(k, b.mass[k]);
         const double arm = b.radius[k] - 0.5 * overlap;
-        double fx;
-        double fy;
-        double fz;
         if constexpr (Friction) {
             // v_i - v_wall - a_i (w_i x n)
             const double wx = b.angularVelocityX[k];
@@ -175,37 +276,35 @@ template <bool Friction, class Law>
             const double vz = b.velocityDifferenceZ[k] - arm * (wx * ny - wy * nx);
             const double normalVelocity = vx * nx + vy * ny + vz * nz;
             const double normalForce = law.stiffness * overlap - law.damping * normalVelocity;
-            const LaneVector tangential = laneTangentialForce(
-                b.springX[k], b.springY[k], b.springZ[k], nx, ny, nz, vx - normalVelocity * nx,
-                vy - normalVelocity * ny, vz - normalVelocity * nz, laws.stiffnessRatio(k) * law.stiffness,
+            const LaneVector sticking = laneStickingForce(
+                b, k, nx, ny, nz, vx - normalVelocity * nx, vy - normalVelocity * ny,
+                vz - normalVelocity * nz, laws.stiffnessRatio(k) * law.stiffness,
                 laws.dampingRatio(k) * law.damping, laws.friction(k) * std::abs(normalForce), timeStep);
-            fx = normalForce * nx + tangential.x;
-            fy = normalForce * ny + tangential.y;
-            fz = normalForce * nz + tangential.z;
-            const double leverX = ny * tangential.z - nz * tangential.y;
-            const double leverY = nz * tangential.x - nx * tangential.z;
-            const double leverZ = nx * tangential.y - ny * tangential.x;
-            b.torqueX[k] = -(arm * leverX);
-            b.torqueY[k] = -(arm * leverY);
-            b.torqueZ[k] = -(arm * leverZ);
+            storeWallResult(b, k, normalForce, nx, ny, nz, ox, oy, oz, arm, sticking);
+            b.coulomb.normalForce[k] = normalForce;
+            b.coulomb.armOfFirst[k] = arm;
         } else {
             const double normalVelocity =
                 b.velocityDifferenceX[k] * nx + b.velocityDifferenceY[k] * ny + b.velocityDifferenceZ[k] * nz;
             const double normalForce = law.stiffness * overlap - law.damping * normalVelocity;
-            fx = normalForce * nx;
-            fy = normalForce * ny;
-            fz = normalForce * nz;
+            const double fx = normalForce * nx;
+            const double fy = normalForce * ny;
+            const double fz = normalForce * nz;
+            b.forceX[k] = fx;
+            b.forceY[k] = fy;
+            b.forceZ[k] = fz;
+            storeWallTorque(b, k, nx, ny, nz, ox, oy, oz, arm, fx, fy, fz);
         }
-        b.forceX[k] = fx;
-        b.forceY[k] = fy;
-        b.forceZ[k] = fz;
-        // The wall's torque about its origin, from the contact point x_i - a_i n.
-        const double rx = (b.positionX[k] - arm * nx) - ox;
-        const double ry = (b.positionY[k] - arm * ny) - oy;
-        const double rz = (b.positionZ[k] - arm * nz) - oz;
-        b.wallTorqueX[k] = ry * fz - rz * fy;
-        b.wallTorqueY[k] = rz * fx - rx * fz;
-        b.wallTorqueZ[k] = rx * fy - ry * fx;
+    }
+    if constexpr (Friction) {
+        // The Coulomb pass, as for the pairs.
+        std::uint8_t lanes[WallContactBlock::capacity];
+        const std::size_t sliding = slidingLanes(b.coulomb, count, lanes);
+        for (std::size_t q = 0; q < sliding; ++q) {
+            const std::size_t k = lanes[q];
+            storeWallResult(b, k, b.coulomb.normalForce[k], nx, ny, nz, ox, oy, oz, b.coulomb.armOfFirst[k],
+                            laneSlidingForce(b, k));
+        }
     }
 }
 

@@ -65,6 +65,33 @@ struct ContactLawLanes {
     }
 };
 
+/// What the Coulomb pass of a block needs of each contact (ContactBlocks.cpp): the vector pass
+/// evaluates every contact as if it sticks, and the contacts whose sticking force exceeds the
+/// Coulomb limit are corrected afterwards, one by one. In a bed at rest few slide (0.2 % of the
+/// paper's bed's pair contacts), and the vector pass saves the cut's square root and four
+/// divisions for all the others (Performance.md, "Sliding contacts in a pass of their own").
+struct CoulombLanes {
+    static constexpr std::size_t capacity = ContactLawLanes::capacity; ///< contacts per block
+    alignas(64) double stickingX[capacity];   ///< the tangential force if the contact sticks, x
+    alignas(64) double stickingY[capacity];   ///< the same, y
+    alignas(64) double stickingZ[capacity];   ///< the same, z
+    alignas(64) double dampingX[capacity];    ///< gamma_t v_t, x (the tangential damping force)
+    alignas(64) double dampingY[capacity];    ///< the same, y
+    alignas(64) double dampingZ[capacity];    ///< the same, z
+    alignas(64) double stiffness[capacity];   ///< k_t
+    alignas(64) double limit[capacity];       ///< mu |F_n|
+    alignas(64) double normalForce[capacity]; ///< F_n along n (positive: repulsive)
+    alignas(64) double normalX[capacity];     ///< n, x
+    alignas(64) double normalY[capacity];     ///< the same, y
+    alignas(64) double normalZ[capacity];     ///< the same, z
+    alignas(64) double armOfFirst[capacity];  ///< lever arm of i (or of the wall's particle)
+    alignas(64) double armOfSecond[capacity]; ///< lever arm of j (pairs only)
+    /// 1 if the sticking force exceeds the limit, else 0: a double, as a byte would make the vector
+    /// loop take 64 contacts per iteration (a byte vector's width) and leave most blocks to its
+    /// two-lane remainder loop.
+    alignas(64) double slides[capacity];
+};
+
 /// A block of touching particle pairs (i, j): their inputs, and after evaluatePairBlock the force
 /// on i (j feels minus it), the torques on i and j and the advanced springs.
 struct PairContactBlock {
@@ -107,6 +134,7 @@ struct PairContactBlock {
     alignas(64) double torqueJX[capacity]; ///< out: the torque on j
     alignas(64) double torqueJY[capacity]; ///< the same, y
     alignas(64) double torqueJZ[capacity]; ///< the same, z
+    CoulombLanes coulomb;                  ///< scratch of the Coulomb pass
 
     /// True when no further contact fits.
     bool full() const { return count == capacity; }
@@ -145,6 +173,7 @@ struct WallContactBlock {
     alignas(64) double wallTorqueX[capacity]; ///< out: (contact point - wall origin) x force
     alignas(64) double wallTorqueY[capacity]; ///< the same, y
     alignas(64) double wallTorqueZ[capacity]; ///< the same, z
+    CoulombLanes coulomb;                     ///< scratch of the Coulomb pass
 
     /// True when no further contact fits.
     bool full() const { return count == capacity; }
