@@ -214,7 +214,7 @@ void DPMBase::timeStep() {
     }
     flushSubnormalsToZero();
     actionsBeforeTimeStep();
-    advanceOneStep(false);
+    advanceOneStep();
     actionsAfterTimeStep();
 }
 
@@ -223,41 +223,66 @@ void DPMBase::quietTimeSteps(std::uint64_t count) {
         initialize();
     }
     flushSubnormalsToZero();
-    for (std::uint64_t k = 0; k < count; ++k) {
-        // The stability check reads whole-step velocities and overlaps: its step moves nothing ahead.
-        const std::uint64_t thisStep = step_ + 1;
-        const bool checkDue = stabilityCheckInterval_ > 0 && thisStep % stabilityCheckInterval_ == 0;
-        advanceOneStep(k + 1 < count && !checkDue);
+    const InteractionHandler::StepBoundary boundary{[this] { finishStep(); }, [this] { return startStep(); }};
+    while (count > 0) {
+        // A stretch ends at a stability check, which reads whole-step velocities and overlaps.
+        const std::uint64_t untilCheck =
+            stabilityCheckInterval_ > 0 ? stabilityCheckInterval_ - step_ % stabilityCheckInterval_ : count;
+        const std::uint64_t steps = std::min(count, untilCheck);
+        const bool renumber = startStep();
+        interactions_.moveAndComputeForcesForSteps(steps, particles_, walls_, species_, gravity_, timeStep_,
+                                                   renumber, particleMove(), particleKick(), boundary);
+        finishStep();
+        count -= steps;
+        checkStabilityIfDue();
     }
 }
 
-void DPMBase::advanceOneStep(bool moveNextStepAhead) {
-    const double half = 0.5 * timeStep_;
+void DPMBase::advanceOneStep() {
+    // The particles' first half kick and drift (measuring how far they moved since the neighbour
+    // list was built), a renumbering or list rebuild when due, the forces, and the second half
+    // kick, which each thread does as soon as its particles' forces are final: one parallel region.
+    const bool renumber = startStep();
+    interactions_.moveAndComputeForces(particles_, walls_, species_, gravity_, timeStep_, renumber,
+                                       particleMove(), particleKick());
+    finishStep();
+    checkStabilityIfDue();
+}
+
+bool DPMBase::startStep() {
     // The walls' half kick and drift first: they do not depend on the particles' drift, and the
     // skin check after it needs both.
+    const double half = 0.5 * timeStep_;
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         walls_[w].kick(half);
         walls_[w].drift(time_ + timeStep_, timeStep_);
     }
     time_ += timeStep_;
     ++step_;
-    // The particles' first half kick and drift (measuring how far they moved since the neighbour
-    // list was built), a renumbering or list rebuild when due, the forces, and the second half
-    // kick, which each thread does as soon as its particles' forces are final: one parallel region.
-    // (The lambdas capture two words, which std::function holds without allocating.)
-    interactions_.moveAndComputeForces(
-        particles_, walls_, species_, gravity_, timeStep_, sortInterval_ > 0 && step_ % sortInterval_ == 0,
-        [this, half](std::size_t begin, std::size_t end) {
-            return kickAndDriftParticleRange(particles_, half, timeStep_, rotation_, begin, end,
-                                             interactions_.positionsAtLastBuild(particles_.size()));
-        },
-        [this, half](std::size_t begin, std::size_t end) {
-            kickParticleRange(particles_, half, rotation_, begin, end);
-        },
-        moveNextStepAhead);
+    return sortInterval_ > 0 && step_ % sortInterval_ == 0;
+}
+
+void DPMBase::finishStep() {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-        walls_[w].kick(half);
+        walls_[w].kick(0.5 * timeStep_);
     }
+}
+
+InteractionHandler::ParticleRangeMove DPMBase::particleMove() {
+    // (The lambdas capture one word, which std::function holds without allocating.)
+    return [this](std::size_t begin, std::size_t end) {
+        return kickAndDriftParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_, begin, end,
+                                         interactions_.positionsAtLastBuild(particles_.size()));
+    };
+}
+
+InteractionHandler::ParticleRangeAction DPMBase::particleKick() {
+    return [this](std::size_t begin, std::size_t end) {
+        kickParticleRange(particles_, 0.5 * timeStep_, rotation_, begin, end);
+    };
+}
+
+void DPMBase::checkStabilityIfDue() {
     if (stabilityCheckInterval_ > 0 && step_ % stabilityCheckInterval_ == 0) {
         checkStability();
     }

@@ -216,9 +216,16 @@ protected:
 private:
     /// The time loop of both solve()s; `observer` (may be null) sees every step.
     int runTimeLoop(RunObserver* observer);
-    /// One step without the hooks; with `moveNextStepAhead`, its force loop also moves the
-    /// particles for the next step (InteractionHandler::moveAndComputeForces).
-    void advanceOneStep(bool moveNextStepAhead);
+    /// One step without the hooks.
+    void advanceOneStep();
+    /// A step's start: the walls' first half kick and drift, the clock. True if it renumbers.
+    bool startStep();
+    /// A step's end after the forces: the walls' second half kick.
+    void finishStep();
+    /// The time loop's first half kick and drift of a range of particles, and its second half kick.
+    InteractionHandler::ParticleRangeMove particleMove();
+    InteractionHandler::ParticleRangeAction particleKick();
+    void checkStabilityIfDue();
     void checkStability();
 
     std::optional<Config> config_;

@@ -252,12 +252,12 @@ void InteractionHandler::finishPairLoop(const PairLoopTiming& timing) {
 void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls,
                                        const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                        const ParticleRangeAction& afterForces) {
-    const PairLoopTiming timing = startPairLoop();
     if (threads_ > 1) {
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, false, nullptr, afterForces);
-    } else {
-        computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces, nullptr);
+        return;
     }
+    const PairLoopTiming timing = startPairLoop();
+    computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces, nullptr);
     finishPairLoop(timing);
 }
 
@@ -275,13 +275,14 @@ void InteractionHandler::computeForcesOnOneThread(ParticleHandler& particles, Wa
 void InteractionHandler::computeForcesOnThreads(ParticleHandler& particles, WallHandler& walls,
                                                 const SpeciesHandler& species, const Vec3& gravity,
                                                 double timeStep, bool renumber, const ParticleRangeMove* move,
-                                                const ParticleRangeAction& afterForces) {
+                                                const ParticleRangeAction& afterForces, std::uint64_t steps,
+                                                const StepBoundary* boundary) {
     if (species.anyFriction()) {
         computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, renumber, move,
-                                      afterForces);
+                                      afterForces, steps, boundary);
     } else {
         computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, renumber, move,
-                                       afterForces);
+                                       afterForces, steps, boundary);
     }
 }
 
@@ -291,11 +292,8 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
                                               const ParticleRangeAction& afterForces,
                                               bool moveNextStepAhead) {
     if (threads_ > 1) {
-        // The step's move and rebuild run in the same job as the forces, so they are timed too; a
-        // step that rebuilt is not counted.
-        const PairLoopTiming timing = startPairLoop();
+        // The step's move and rebuild run in the same job as the forces.
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces);
-        finishPairLoop(timing);
         return;
     }
     const DisplacementCheck moved = movedAhead_ ? *movedAhead_ : move(0, particles.size());
@@ -311,6 +309,30 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
     computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces,
                              moveNextStepAhead ? &move : nullptr);
     finishPairLoop(timing);
+}
+
+void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, ParticleHandler& particles,
+                                                      WallHandler& walls, const SpeciesHandler& species,
+                                                      const Vec3& gravity, double timeStep, bool renumber,
+                                                      const ParticleRangeMove& move,
+                                                      const ParticleRangeAction& afterForces,
+                                                      const StepBoundary& boundary) {
+    if (steps == 0) {
+        return;
+    }
+    if (threads_ > 1) {
+        computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces,
+                               steps, &boundary);
+        return;
+    }
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        if (k > 0) {
+            boundary.finishStep();
+            renumber = boundary.startStep();
+        }
+        moveAndComputeForces(particles, walls, species, gravity, timeStep, renumber, move, afterForces,
+                             k + 1 < steps);
+    }
 }
 
 static_assert(InteractionHandler::defaultForceChunk % wallSumBlock == 0,

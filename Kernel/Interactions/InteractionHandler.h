@@ -18,6 +18,7 @@
 #include "Walls/WallHandler.h"
 
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -156,6 +157,28 @@ public:
     /// True while the particles have been moved ahead for the next step (see moveAndComputeForces).
     bool movedAhead() const { return movedAhead_.has_value(); }
 
+    /// What the time loop does between two steps of moveAndComputeForcesForSteps, on the calling
+    /// thread: `finishStep` after a step's forces (the walls' second half kick; their forces are
+    /// set), then `startStep` before the next step's move (the walls' first half kick and drift,
+    /// the clock), which returns whether that step renumbers. Neither may touch the particles.
+    struct StepBoundary {
+        std::function<void()> finishStep; ///< the end of a step, after its forces
+        std::function<bool()> startStep;  ///< the start of the next one; true: it renumbers
+    };
+
+    /// `steps` time steps of moveAndComputeForces, the first started by the caller (`renumber`
+    /// is its flag) and the last finished by the caller, with `boundary` between each two. On
+    /// several threads the steps run in as few thread-team jobs as the range balancer allows (its
+    /// ranges hold for 64 steps): between two steps member 0 waits only for the other members'
+    /// forces, does the boundary's work and its own move while they move theirs, and the members
+    /// meet at the barrier after the move, instead of ending one job and starting the next.
+    /// Same bits as single calls. Throws NumericalInstability as moveAndComputeForces does, the
+    /// steps before the failing one done.
+    void moveAndComputeForcesForSteps(std::uint64_t steps, ParticleHandler& particles, WallHandler& walls,
+                                      const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                      bool renumber, const ParticleRangeMove& move,
+                                      const ParticleRangeAction& afterForces, const StepBoundary& boundary);
+
     /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
                                  const SpeciesHandler& species) const;
@@ -215,12 +238,20 @@ private:
     // The parallel loops with the frictional or the frictionless kernels, as the species need.
     void computeForcesOnThreads(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                                 const Vec3& gravity, double timeStep, bool renumber,
-                                const ParticleRangeMove* move, const ParticleRangeAction& afterForces);
+                                const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
+                                std::uint64_t steps = 1, const StepBoundary* boundary = nullptr);
     template <bool Friction>
     void computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                  bool renumber, const ParticleRangeMove* move,
-                                 const ParticleRangeAction& afterForces);
+                                 const ParticleRangeAction& afterForces, std::uint64_t steps,
+                                 const StepBoundary* boundary);
+    template <bool Friction>
+    bool stepOnThread(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
+                      const Vec3& gravity, double timeStep, const bool& renumber,
+                      const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
+                      ThreadTeam& threadTeam, unsigned team, unsigned parity);
+    void sumWallForces(WallHandler& walls) const;
     void prepareParallelBuffers(const ParticleHandler& particles, const WallHandler& walls, bool friction);
     bool listsStale(const ParticleHandler& particles, const WallHandler& walls,
                     double maxDisplacementSquared) const;
@@ -251,6 +282,9 @@ private:
     /// Each thread's signal that the crossing pairs into its range are in the buffers, raised
     /// for pass forcePass_ (one pass per parallel force computation).
     std::vector<PassSignal> crossingReady_;
+    /// Each thread's signal that its range's forces (and second half kicks) are done, raised for
+    /// pass forcePass_; member 0 waits for them between the steps of one job.
+    std::vector<PassSignal> forcesDone_;
     std::uint64_t forcePass_ = 0;
     LazyThreadTeam threadTeam_;           ///< the threads of the parallel loops, started on first use
     std::vector<WallBlockSums> wallSums_; ///< each wall's per-block sums (WallBlockSums.h)
@@ -262,7 +296,10 @@ private:
     struct ForceScratch {
         PairContactBlock pairs;
         WallContactBlock walls;
-        DisplacementCheck moved; ///< how far this thread's particles moved this step
+        /// How far this thread's particles moved, in the job's even and odd steps: a thread may move
+        /// for the next step while member 0 still reads this one's (ParallelForces.cpp).
+        DisplacementCheck moved[2];
+        std::exception_ptr failure; ///< what this thread's part of the step threw (none may pass a barrier)
         alignas(64) unsigned char padding[256];
     };
     std::vector<ForceScratch> scratch_ = std::vector<ForceScratch>(1);

@@ -87,75 +87,161 @@ void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles
     }
 }
 
-template <bool Friction>
-void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
-                                                 const SpeciesHandler& species, const Vec3& gravity,
-                                                 double timeStep, bool renumber,
-                                                 const ParticleRangeMove* move,
-                                                 const ParticleRangeAction& afterForces) {
-    prepareParallelBuffers(particles, walls, Friction);
-    const unsigned teams = threads_;
-    scratch_.resize(teams);
-    balancer_.ranges(particles.size(), teams); // this step's ranges, read by each thread below
-    if (crossingReady_.size() != teams) {
-        crossingReady_ = std::vector<PassSignal>(teams);
-    }
-    ++forcePass_;               // the number the threads' signals are raised for in this call
-    std::exception_ptr failure; // from the renumbering or rebuild (none may pass a barrier)
-    ThreadTeam& threadTeam = threadTeam_.get(teams);
-    threadTeam.run([&](unsigned team) {
-        flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
-        bool computeTheForces = true;
-        if (move != nullptr) {
-            // 0. The time loop's kick and drift of this thread's range; then every thread takes the
-            // same decision from all the ranges' displacements.
-            const std::vector<std::int64_t>& start = balancer_.currentRanges();
-            scratch_[team].moved =
-                (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]));
-            threadTeam.barrier(team);
-            DisplacementCheck all;
-            for (unsigned t = 0; t < teams; ++t) {
-                all.maxSquared = std::max(all.maxSquared, scratch_[t].moved.maxSquared);
-                all.nonFinite = all.nonFinite || scratch_[t].moved.nonFinite;
-            }
-            computeTheForces = !all.nonFinite;
-            if (computeTheForces && (renumber || listsStale(particles, walls, all.maxSquared))) {
-                // Every thread has decided before the lists change under the decision.
-                threadTeam.barrier(team);
-                if (team == 0) {
-                    try {
-                        if (renumber) {
-                            sortParticlesByCell(particles);
-                        }
-                        rebuildIfNeeded(particles, walls, all.maxSquared);
-                        prepareParallelBuffers(particles, walls, Friction);
-                    } catch (...) {
-                        failure = std::current_exception();
-                    }
-                }
-                threadTeam.barrier(team); // every thread sees the new lists, or the failure
-                computeTheForces = !failure;
-            }
-        }
-        if (computeTheForces) {
-            computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
-        }
-    });
-    const bool nonFinite =
-        move != nullptr && std::any_of(scratch_.begin(), scratch_.end(),
-                                       [](const ForceScratch& s) { return s.moved.nonFinite; });
-    if (nonFinite) {
-        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
-    }
-    if (failure) {
-        std::rethrow_exception(failure);
-    }
+void InteractionHandler::sumWallForces(WallHandler& walls) const {
     // 3. Each wall's total from its block sums (WallBlockSums.h).
     for (std::size_t w = 0; w < walls.size(); ++w) {
         walls[w].resetForce();
         walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
     }
-    balancer_.endStep();
+}
+
+template <bool Friction>
+void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
+                                                 const SpeciesHandler& species, const Vec3& gravity,
+                                                 double timeStep, bool renumber,
+                                                 const ParticleRangeMove* move,
+                                                 const ParticleRangeAction& afterForces, std::uint64_t steps,
+                                                 const StepBoundary* boundary) {
+    const unsigned teams = threads_;
+    scratch_.resize(teams);
+    if (crossingReady_.size() != teams) {
+        crossingReady_ = std::vector<PassSignal>(teams);
+        forcesDone_ = std::vector<PassSignal>(teams);
+    }
+    ThreadTeam& threadTeam = threadTeam_.get(teams);
+    // Each step is timed for the pair-loop chooser, from its start to the end of its forces; a step
+    // that rebuilt is not counted. The move and rebuild are in it too, as they run in the same job.
+    PairLoopTiming timing = startPairLoop();
+    bool renumberThisStep = renumber; // written by member 0 between steps, read after the barrier
+    bool stopped = false;             // a failure or a non-finite position ended the steps
+    for (std::uint64_t done = 0; done < steps && !stopped;) {
+        if (done > 0) {
+            // Between two jobs: as between two steps of a job, below.
+            boundary->finishStep();
+            renumberThisStep = boundary->startStep();
+            timing = startPairLoop();
+        }
+        // The job's ranges, which hold until the balancer next moves the shares.
+        prepareParallelBuffers(particles, walls, Friction);
+        balancer_.ranges(particles.size(), teams);
+        const std::uint64_t jobSteps = std::min(steps - done, balancer_.stepsBeforeUpdate());
+        ++forcePass_; // the number the threads' signals are raised for in this step
+        for (ForceScratch& scratch : scratch_) {
+            scratch.failure = nullptr;
+            scratch.moved[0] = scratch.moved[1] = DisplacementCheck{};
+        }
+        threadTeam.run([&](unsigned team) {
+            flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
+            for (std::uint64_t k = 0; k < jobSteps; ++k) {
+                if (k > 0 && team == 0) {
+                    // Between two steps of the job: the other members already move their particles
+                    // for the next step; member 0 waits only for their forces, then finishes the
+                    // step and starts the next (neither touches the particles).
+                    for (unsigned t = 1; t < teams; ++t) {
+                        forcesDone_[t].waitFor(forcePass_);
+                    }
+                    try {
+                        sumWallForces(walls);
+                        balancer_.endStep();
+                        finishPairLoop(timing);
+                        boundary->finishStep();
+                        renumberThisStep = boundary->startStep();
+                        timing = startPairLoop();
+                    } catch (...) {
+                        scratch_[0].failure = std::current_exception();
+                    }
+                    ++forcePass_;
+                }
+                if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,
+                                            move, afterForces, threadTeam, team,
+                                            static_cast<unsigned>(k % 2))) {
+                    if (team == 0) {
+                        stopped = true;
+                    }
+                    return;
+                }
+                forcesDone_[team].raise(forcePass_);
+            }
+        });
+        stopped = stopped || std::any_of(scratch_.begin(), scratch_.end(),
+                                         [](const ForceScratch& s) { return bool(s.failure); });
+        if (!stopped) {
+            done += jobSteps;
+            sumWallForces(walls);
+            balancer_.endStep();
+            finishPairLoop(timing);
+        }
+    }
+    const bool nonFinite = std::any_of(scratch_.begin(), scratch_.end(), [](const ForceScratch& s) {
+        return s.moved[0].nonFinite || s.moved[1].nonFinite;
+    });
+    for (const ForceScratch& scratch : scratch_) {
+        if (scratch.failure) {
+            std::rethrow_exception(scratch.failure);
+        }
+    }
+    if (stopped && nonFinite) {
+        throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+    }
+}
+
+// One step of one thread: 0., its move and the team's decision on a renumbering or rebuild, then
+// 1.-2., its range's forces. Returns false, having computed no forces, if a thread failed or a
+// position is not finite: every thread then returns false at the same point, so none waits at a
+// barrier the others have left.
+template <bool Friction>
+bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& walls,
+                                      const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                      const bool& renumber, const ParticleRangeMove* move,
+                                      const ParticleRangeAction& afterForces, ThreadTeam& threadTeam,
+                                      unsigned team, unsigned parity) {
+    // `renumber` is read only after the barrier: member 0 sets it for this step while the others move.
+    const auto teams = static_cast<unsigned>(scratch_.size());
+    auto anyFailure = [&] {
+        return std::any_of(scratch_.begin(), scratch_.end(),
+                           [](const ForceScratch& s) { return bool(s.failure); });
+    };
+    if (move != nullptr) {
+        // 0. The time loop's kick and drift of this thread's range; then every thread takes the
+        // same decision from all the ranges' displacements.
+        const std::vector<std::int64_t>& start = balancer_.currentRanges();
+        scratch_[team].moved[parity] =
+            (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]));
+        threadTeam.barrier(team);
+        DisplacementCheck all;
+        for (unsigned t = 0; t < teams; ++t) {
+            all.maxSquared = std::max(all.maxSquared, scratch_[t].moved[parity].maxSquared);
+            all.nonFinite = all.nonFinite || scratch_[t].moved[parity].nonFinite;
+        }
+        if (all.nonFinite || anyFailure()) {
+            return false;
+        }
+        if (renumber || listsStale(particles, walls, all.maxSquared)) {
+            // Every thread has decided before the lists change under the decision.
+            threadTeam.barrier(team);
+            if (team == 0) {
+                try {
+                    if (renumber) {
+                        sortParticlesByCell(particles);
+                    }
+                    rebuildIfNeeded(particles, walls, all.maxSquared);
+                    prepareParallelBuffers(particles, walls, Friction);
+                } catch (...) {
+                    scratch_[0].failure = std::current_exception();
+                }
+            }
+            threadTeam.barrier(team); // every thread sees the new lists, or the failure
+            if (anyFailure()) {
+                return false;
+            }
+        }
+    }
+    try {
+        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
+    } catch (...) {
+        scratch_[team].failure = std::current_exception(); // seen by all at the next barrier
+    }
+    return true;
 }
 
 // The work of one thread, in its own function so that the compiler sees the arrays through local
@@ -394,10 +480,12 @@ template void InteractionHandler::computeForcesOfRange<false>(ParticleHandler&, 
 template void InteractionHandler::computeForcesInParallel<true>(ParticleHandler&, WallHandler&,
                                                                 const SpeciesHandler&, const Vec3&, double,
                                                                 bool, const ParticleRangeMove*,
-                                                                const ParticleRangeAction&);
+                                                                const ParticleRangeAction&, std::uint64_t,
+                                                                const StepBoundary*);
 template void InteractionHandler::computeForcesInParallel<false>(ParticleHandler&, WallHandler&,
                                                                  const SpeciesHandler&, const Vec3&, double,
                                                                  bool, const ParticleRangeMove*,
-                                                                 const ParticleRangeAction&);
+                                                                 const ParticleRangeAction&, std::uint64_t,
+                                                                 const StepBoundary*);
 
 } // namespace janssen

@@ -13,8 +13,10 @@
 
 #include "Interactions/WallBlockSums.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace janssen {
@@ -39,6 +41,11 @@ public:
 
     /// Thread `team` took `seconds` for its range of the last ranges() call.
     void record(unsigned team, double seconds);
+
+    /// How many more steps (endStep calls) the shares, and with them the ranges, stay as they are.
+    std::uint64_t stepsBeforeUpdate() const {
+        return fixed_ ? std::numeric_limits<std::uint64_t>::max() : window - std::min(steps_, window - 1);
+    }
 
     /// Ends a step: every `window` steps, moves the shares halfway towards each thread's measured
     /// speed (particles per second), unless the shares are fixed.

@@ -16,8 +16,10 @@
 /// measures the trade of list length against rebuilds) or `chunk<N>` (the force loops in
 /// chunks of N particles, a multiple of 64, instead of 2048) or `rows` / `branchfree` (that pair
 /// loop instead of the automatic choice, PairLoopChooser.h) or `quiet` (each repeat's steps in
-/// one DPMBase::quietTimeSteps call: the next step's drift in this step's force loop; the other
-/// variants call timeStep() once per step). Besides each variant's median, it
+/// one DPMBase::quietTimeSteps call: on one thread the next step's drift in this step's force loop,
+/// on several the steps of a balancer window in one thread-team job; the other variants call
+/// timeStep() once per step). Parts joined by '+' apply together (`--compare
+/// threads1+quiet,threads2+quiet`). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
 /// (`--compare threads1,threads2` measures what a second thread gives).
@@ -99,9 +101,8 @@ const char* pairLoopName(PairLoop loop) {
     return "automatic";
 }
 
-Variant parseVariant(const std::string& name) {
-    Variant variant;
-    variant.name = name;
+// Applies one part of a variant's name (see the file comment) to `variant`.
+void applyVariantPart(Variant& variant, const std::string& name) {
     // The number after a variant's prefix, within [low, high]; a clear error otherwise.
     auto numberAfter = [&](std::size_t prefix, double low, double high, const char* what) {
         const std::string text = name.substr(prefix);
@@ -154,6 +155,18 @@ Variant parseVariant(const std::string& name) {
         throw std::invalid_argument(
             "unknown variant '" + name +
             "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>, rows, branchfree, quiet)");
+    }
+}
+
+// A variant from its name: parts joined by '+' (threads2+quiet) apply together.
+Variant parseVariant(const std::string& name) {
+    Variant variant;
+    variant.name = name;
+    std::size_t start = 0;
+    for (std::size_t plus = name.find('+'); start <= name.size(); plus = name.find('+', start)) {
+        const std::size_t end = plus == std::string::npos ? name.size() : plus;
+        applyVariantPart(variant, name.substr(start, end - start));
+        start = end + 1;
     }
     return variant;
 }
