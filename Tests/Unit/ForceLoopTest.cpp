@@ -157,6 +157,64 @@ TEST(ForceLoop, TwoThreadsGiveTheScalarKernelsBitForBit) {
     expectTheScalarKernelsBits<true>(2, PairLoop::branchFree);
 }
 
+TEST(ForceLoop, SwitchingBetweenThePairLoopsKeepsTheBits) {
+    // The chooser switches pair loops between steps, so whatever one loop leaves in the list (the
+    // springs of open pairs above all) must be what the other expects: alternating them must give
+    // one loop's bits, springs included, while pairs open and close (a pair that touched under the
+    // row loop and opens under the branch-free one must forget its spring there). A variant that
+    // cleared springs only on a flag kept per pair failed this when a row loop left a flag unset.
+    for (const unsigned threads : {1U, 2U}) {
+        std::mt19937_64 random(5);
+        ParticleHandler rowsOnly = randomGrains(random);
+        const SpeciesHandler species = grainSpecies(0.5);
+        WallHandler walls;
+        InteractionHandler fixedHandler;
+        InteractionHandler switchingHandler;
+        for (InteractionHandler* handler : {&fixedHandler, &switchingHandler}) {
+            handler->setThreadCount(threads);
+            handler->setSkinFraction(0.3);
+            handler->setForceChunk(256);
+            handler->sortParticlesByCell(rowsOnly); // the second call finds them sorted
+        }
+        ParticleHandler switching = rowsOnly;
+        fixedHandler.rebuild(rowsOnly, walls);
+        switchingHandler.rebuild(switching, walls);
+        fixedHandler.setPairLoop(PairLoop::rows);
+        const Vec3 gravity(0.0, 0.0, -9.81);
+        std::uniform_real_distribution<double> unit(-1.0, 1.0);
+        std::size_t reopened = 0; // pairs that closed under one loop and opened under the other
+        std::vector<std::uint8_t> touchedBefore(fixedHandler.pairList().size(), 0);
+        for (int step = 0; step < 12; ++step) {
+            const PairLoop loop = step % 2 == 0 ? PairLoop::rows : PairLoop::branchFree;
+            switchingHandler.setPairLoop(loop);
+            for (std::size_t p = 0; p < rowsOnly.size(); ++p) {
+                const Vec3 move = 1e-4 * Vec3(unit(random), unit(random), unit(random));
+                rowsOnly.position[p] += move;
+                switching.position[p] += move;
+            }
+            ASSERT_FALSE(fixedHandler.rebuildIfNeeded(rowsOnly, walls)) << "the moves must keep the list";
+            ASSERT_FALSE(switchingHandler.rebuildIfNeeded(switching, walls));
+            fixedHandler.computeForces(rowsOnly, walls, species, gravity, 2e-6);
+            switchingHandler.computeForces(switching, walls, species, gravity, 2e-6);
+            ASSERT_EQ(switchingHandler.pairLoopInUse(), loop);
+            for (std::size_t p = 0; p < rowsOnly.size(); ++p) {
+                ASSERT_TRUE(sameBits(rowsOnly.force[p], switching.force[p]))
+                    << "particle " << p << ", step " << step;
+                ASSERT_TRUE(sameBits(rowsOnly.torque[p], switching.torque[p])) << "particle " << p;
+            }
+            const PairList& list = fixedHandler.pairList();
+            for (std::size_t e = 0; e < list.size(); ++e) {
+                ASSERT_TRUE(sameBits(list.spring[e], switchingHandler.pairList().spring[e]))
+                    << "spring of entry " << e << ", step " << step;
+                const bool touches = list.spring[e].squaredNorm() > 0.0;
+                reopened += loop == PairLoop::branchFree && touchedBefore[e] && !touches ? 1 : 0;
+                touchedBefore[e] = touches ? 1 : 0;
+            }
+        }
+        EXPECT_GT(reopened, 20u) << threads << " threads";
+    }
+}
+
 TEST(PairLoopChooser, ATrialTimesBothLoopsAndTheFasterRunsUntilTheNext) {
     // Warm-up steps (the first half of each loop's trial) and steps that rebuilt the lists are not
     // counted: here they are made the fastest, so counting them would pick the wrong loop.
