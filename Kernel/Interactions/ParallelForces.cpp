@@ -140,6 +140,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                     for (unsigned t = 1; t < teams; ++t) {
                         forcesDone_[t].waitFor(forcePass_);
                     }
+                    const double otherWorkStart = wallClockSeconds();
                     try {
                         sumWallForces(walls);
                         balancer_.endStep();
@@ -150,6 +151,7 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                     } catch (...) {
                         scratch_[0].failure = std::current_exception();
                     }
+                    balancer_.recordOtherWork(0, wallClockSeconds() - otherWorkStart);
                     ++forcePass_;
                 }
                 if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,

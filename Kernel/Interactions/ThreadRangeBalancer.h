@@ -42,6 +42,15 @@ public:
     /// Thread `team` took `seconds` for its range of the last ranges() call.
     void record(unsigned team, double seconds);
 
+    /// Thread `team` spent `seconds` of the last step on work outside its range (member 0's work
+    /// between the steps of a job, while the others wait at the next barrier): its share leaves
+    /// room for it.
+    void recordOtherWork(unsigned team, double seconds) {
+        if (team < seconds_.size()) {
+            seconds_[team] += seconds;
+        }
+    }
+
     /// How many more steps (endStep calls) the shares, and with them the ranges, stay as they are.
     std::uint64_t stepsBeforeUpdate() const {
         return fixed_ ? std::numeric_limits<std::uint64_t>::max() : window - std::min(steps_, window - 1);
