@@ -292,10 +292,12 @@ TEST(QuietSteps, QuietStretchesGiveTheBitsOfSingleSteps) {
     // force loop, chunk by chunk. Same sums in the same order, so stretches of 1 to 1500 steps
     // (crossing the stability checks every 1000 steps, renumberings every 500 and list rebuilds),
     // with chunks of 64 (seven for 400 grains) and the default, with and without friction, on one
-    // thread and two (which moves nothing ahead), must give the single steps' bits.
+    // thread and on two and three (which run a stretch in one thread-team job per balancer window,
+    // InteractionHandler::moveAndComputeForcesForSteps; three threads on this machine's two cores
+    // also make members wait for one that has no core), must give the single steps' bits.
     for (const bool friction : {true, false}) {
         Pour single(1, 500, friction), quiet(1, 500, friction), quietChunksOf64(1, 500, friction),
-            quietTwo(2, 500, friction);
+            quietTwo(2, 500, friction), quietThree(3, 500, friction);
         quietChunksOf64.interactions().setForceChunk(64);
         const std::vector<std::uint64_t> stretches{1, 2, 7, 250, 1500, 999, 1, 1240};
         std::uint64_t total = 0;
@@ -303,7 +305,7 @@ TEST(QuietSteps, QuietStretchesGiveTheBitsOfSingleSteps) {
             for (std::uint64_t k = 0; k < stretch; ++k) {
                 single.timeStep();
             }
-            for (Pour* run : {&quiet, &quietChunksOf64, &quietTwo}) {
+            for (Pour* run : {&quiet, &quietChunksOf64, &quietTwo, &quietThree}) {
                 run->quietTimeSteps(stretch);
                 EXPECT_FALSE(run->interactions().movedAhead()) << "a stretch ends at a whole step";
             }
@@ -312,7 +314,7 @@ TEST(QuietSteps, QuietStretchesGiveTheBitsOfSingleSteps) {
         ASSERT_EQ(single.step(), total);
         EXPECT_GT(single.contactStatistics().particleContacts, 100u);
         EXPECT_GT(single.interactions().rebuildCount(), 5u);
-        for (const Pour* run : {&quiet, &quietChunksOf64, &quietTwo}) {
+        for (const Pour* run : {&quiet, &quietChunksOf64, &quietTwo, &quietThree}) {
             EXPECT_EQ(run->step(), total);
             EXPECT_EQ(run->interactions().rebuildCount(), single.interactions().rebuildCount());
             expectSameState(single, *run);
