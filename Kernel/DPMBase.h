@@ -98,8 +98,10 @@ public:
     /// actionsAfterTimeStep, no output): the trajectory is the same bit for bit as `count` calls
     /// of timeStep() in a scene whose hooks do nothing. On one thread each step's force loop
     /// then also does the next step's first half kick and drift, chunk by chunk, instead of a
-    /// pass of its own; the particles are at a whole step again when the call returns (and after a
-    /// NumericalInstability, half a step ahead). Throws NumericalInstability.
+    /// pass of its own; on several, the steps of a range-balancer window run in one thread-team
+    /// job (InteractionHandler::moveAndComputeForcesForSteps). The particles are at a whole step
+    /// again when the call returns (and after a NumericalInstability, half a step ahead). Stretches
+    /// end at the stability checks. Throws NumericalInstability.
     void quietTimeSteps(std::uint64_t count);
 
     // ---- Hooks for drivers ----
