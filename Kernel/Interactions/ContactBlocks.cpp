@@ -143,6 +143,13 @@ template <class Block>
     return sliding;
 }
 
+/// n x f_t, whose product with a lever arm (and a minus) is a contact's torque.
+[[gnu::always_inline]] inline LaneVector normalCross(double nx, double ny, double nz,
+                                                     const LaneVector& tangential) {
+    return {ny * tangential.z - nz * tangential.y, nz * tangential.x - nx * tangential.z,
+            nx * tangential.y - ny * tangential.x};
+}
+
 /// Force and torques of lane k from its normal force and tangential force (the pair loop's last
 /// lines, shared by its vector pass and the Coulomb pass).
 [[gnu::always_inline]] inline void storePairResult(PairContactBlock& b, std::size_t k, double normalForce,
@@ -151,15 +158,13 @@ template <class Block>
     b.forceX[k] = normalForce * nx + tangential.x;
     b.forceY[k] = normalForce * ny + tangential.y;
     b.forceZ[k] = normalForce * nz + tangential.z;
-    const double leverX = ny * tangential.z - nz * tangential.y;
-    const double leverY = nz * tangential.x - nx * tangential.z;
-    const double leverZ = nx * tangential.y - ny * tangential.x;
-    b.torqueIX[k] = -(armI * leverX);
-    b.torqueIY[k] = -(armI * leverY);
-    b.torqueIZ[k] = -(armI * leverZ);
-    b.torqueJX[k] = -(armJ * leverX);
-    b.torqueJY[k] = -(armJ * leverY);
-    b.torqueJZ[k] = -(armJ * leverZ);
+    const LaneVector lever = normalCross(nx, ny, nz, tangential);
+    b.torqueIX[k] = -(armI * lever.x);
+    b.torqueIY[k] = -(armI * lever.y);
+    b.torqueIZ[k] = -(armI * lever.z);
+    b.torqueJX[k] = -(armJ * lever.x);
+    b.torqueJY[k] = -(armJ * lever.y);
+    b.torqueJZ[k] = -(armJ * lever.z);
 }
 
 template <bool Friction, class Law>
@@ -241,12 +246,10 @@ template <bool Friction, class Law>
     b.forceX[k] = fx;
     b.forceY[k] = fy;
     b.forceZ[k] = fz;
-    const double leverX = ny * tangential.z - nz * tangential.y;
-    const double leverY = nz * tangential.x - nx * tangential.z;
-    const double leverZ = nx * tangential.y - ny * tangential.x;
-    b.torqueX[k] = -(arm * leverX);
-    b.torqueY[k] = -(arm * leverY);
-    b.torqueZ[k] = -(arm * leverZ);
+    const LaneVector lever = normalCross(nx, ny, nz, tangential);
+    b.torqueX[k] = -(arm * lever.x);
+    b.torqueY[k] = -(arm * lever.y);
+    b.torqueZ[k] = -(arm * lever.z);
     storeWallTorque(b, k, nx, ny, nz, ox, oy, oz, arm, fx, fy, fz);
 }
 
