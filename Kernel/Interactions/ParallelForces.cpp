@@ -24,6 +24,11 @@
 //     computeForces' afterForces (the second half kick). Its range starts at a multiple of the
 //     wall sums' block, so it sums whole blocks;
 //  3. (after the team's job) each wall's total is summed from the block sums.
+// During quiet steps (moveAndComputeForcesForSteps) one job takes the steps of a balancer window:
+// there 3. and the walls' and the clock's work fall to member 0 between two steps, after the
+// others' "forces done" signals, while the others already do 0. of the next step; everyone meets
+// at 0.'s barrier. A thread may thus write the next step's displacements while member 0 still
+// reads this step's, which is why they are kept per step parity.
 // The signals replace a barrier between 1 and 2, at which every thread waited for the slowest.
 // A later range evaluates the crossing pairs, not the rows' owner, because it can do so at once,
 // while the owner has most of its rows to do first; the owner's wait is what keeps its particles'
