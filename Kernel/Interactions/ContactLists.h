@@ -7,6 +7,7 @@
 
 #include "Math/Vec3.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct PairList {
 struct DisplacementCheck {
     double maxSquared = 0.0; ///< the largest |x - x_reference|^2 [m^2]
     bool nonFinite = false;  ///< some position is NaN or infinite
+
+    /// Takes in another range's check: the larger displacement, and non-finite if either is.
+    void include(const DisplacementCheck& other) {
+        maxSquared = std::max(maxSquared, other.maxSquared);
+        nonFinite = nonFinite || other.nonFinite;
+    }
 };
 
 /// Particles near one wall, in increasing index order, each with its tangential spring.

@@ -249,6 +249,14 @@ void InteractionHandler::finishPairLoop(const PairLoopTiming& timing) {
     pairLoop_.record(now - timing.start, rebuildCount_ != timing.rebuilds);
 }
 
+void InteractionHandler::sumWallForces(WallHandler& walls) const {
+    // Each wall's total from its block sums (WallBlockSums.h), in block order whatever the threads.
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        walls[w].resetForce();
+        walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
+    }
+}
+
 void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& walls,
                                        const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                        const ParticleRangeAction& afterForces) {
@@ -392,15 +400,10 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
             afterForces(begin, end);
         }
         if (nextStepMove) {
-            const DisplacementCheck moved = (*nextStepMove)(begin, end);
-            movedAhead.maxSquared = std::max(movedAhead.maxSquared, moved.maxSquared);
-            movedAhead.nonFinite = movedAhead.nonFinite || moved.nonFinite;
+            movedAhead.include((*nextStepMove)(begin, end));
         }
     }
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-        walls[w].resetForce();
-        walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
-    }
+    sumWallForces(walls);
     if (nextStepMove) {
         movedAhead_ = movedAhead;
     }

@@ -251,6 +251,7 @@ private:
                       const Vec3& gravity, double timeStep, const bool& renumber,
                       const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
                       ThreadTeam& threadTeam, unsigned team, unsigned parity);
+    /// Sets each wall's force and torque from its block sums (the serial and parallel loops).
     void sumWallForces(WallHandler& walls) const;
     void prepareParallelBuffers(const ParticleHandler& particles, const WallHandler& walls, bool friction);
     bool listsStale(const ParticleHandler& particles, const WallHandler& walls,

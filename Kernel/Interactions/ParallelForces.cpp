@@ -92,14 +92,6 @@ void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles
     }
 }
 
-void InteractionHandler::sumWallForces(WallHandler& walls) const {
-    // 3. Each wall's total from its block sums (WallBlockSums.h).
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-        walls[w].resetForce();
-        walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
-    }
-}
-
 template <bool Friction>
 void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                                  const SpeciesHandler& species, const Vec3& gravity,
@@ -217,8 +209,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
         threadTeam.barrier(team);
         DisplacementCheck all;
         for (unsigned t = 0; t < teams; ++t) {
-            all.maxSquared = std::max(all.maxSquared, scratch_[t].moved[parity].maxSquared);
-            all.nonFinite = all.nonFinite || scratch_[t].moved[parity].nonFinite;
+            all.include(scratch_[t].moved[parity]);
         }
         if (all.nonFinite || anyFailure()) {
             return false;
