@@ -179,11 +179,10 @@ struct WallContactBlock {
     bool full() const { return count == capacity; }
 };
 
-/// Writes pair (i, j)'s index and geometry into the next free slot without taking it.
-[[gnu::always_inline]] inline void stagePair(PairContactBlock& b, std::uint32_t i, std::uint32_t j,
-                                             std::uint32_t e, const Vec3& separation, double distanceSquared,
-                                             double radiusSum) {
-    const std::size_t k = b.count;
+/// Writes pair (i, j)'s index and geometry into slot k of the block.
+[[gnu::always_inline]] inline void stagePairAt(PairContactBlock& b, std::size_t k, std::uint32_t i,
+                                               std::uint32_t j, std::uint32_t e, const Vec3& separation,
+                                               double distanceSquared, double radiusSum) {
     b.first[k] = i;
     b.second[k] = j;
     b.entry[k] = e;
@@ -192,6 +191,13 @@ struct WallContactBlock {
     b.separationZ[k] = separation.z();
     b.distanceSquared[k] = distanceSquared;
     b.radiusSum[k] = radiusSum;
+}
+
+/// Writes pair (i, j)'s index and geometry into the next free slot without taking it.
+[[gnu::always_inline]] inline void stagePair(PairContactBlock& b, std::uint32_t i, std::uint32_t j,
+                                             std::uint32_t e, const Vec3& separation, double distanceSquared,
+                                             double radiusSum) {
+    stagePairAt(b, b.count, i, j, e, separation, distanceSquared, radiusSum);
 }
 
 /// What a pair needs of its first particle i, read once for its whole row of partners.

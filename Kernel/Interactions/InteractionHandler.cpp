@@ -469,10 +469,15 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
     const std::uint32_t* const owner = pairs_.owner.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
+    // The count lives in a register while pairs are staged: kept in the block, each pair's
+    // store and the next pair's load of it would chain the loop's iterations through memory.
+    std::size_t staged = 0;
     auto evaluateBlock = [&] {
+        block.count = staged;
         gatherPairInputs<Friction>(block, particles, species, spring);
         evaluatePairBlock(block, Friction, timeStep);
         addPairBlockContactByContact<Friction>(block, particles, spring);
+        staged = 0;
     };
     const std::uint32_t last = pairs_.rowStart[end];
     for (std::uint32_t e = pairs_.rowStart[begin]; e < last; ++e) {
@@ -482,16 +487,16 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
         const double distanceSquared = separation.squaredNorm();
         const double radiusSum = radius[i] + radius[j];
         const bool touching = !(distanceSquared >= radiusSum * radiusSum);
-        stagePair(block, i, j, e, separation, distanceSquared, radiusSum);
+        stagePairAt(block, staged, i, j, e, separation, distanceSquared, radiusSum);
         if constexpr (Friction) {
             spring[e] = keptOrZero(touching, spring[e]); // an open contact forgets
         }
-        block.count += static_cast<std::size_t>(touching);
-        if (block.full()) {
+        staged += static_cast<std::size_t>(touching);
+        if (staged == PairContactBlock::capacity) {
             evaluateBlock();
         }
     }
-    if (block.count > 0) {
+    if (staged > 0) {
         evaluateBlock();
     }
 }
