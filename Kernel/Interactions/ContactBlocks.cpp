@@ -177,7 +177,7 @@ template <bool Friction, class Law>
         const double ny = b.separationY[k] / distance;
         const double nz = b.separationZ[k] / distance;
         const double overlap = b.radiusSum[k] - distance;
-        const LaneLaw law = laws.normal(k, 1.0 / b.inverseMassSum[k]);
+        const LaneLaw law = laws.normal(k, b.reducedMass[k]);
         const double armI = b.radiusI[k] - 0.5 * overlap;
         if constexpr (Friction) {
             const double armJ = b.radiusJ[k] - 0.5 * overlap;

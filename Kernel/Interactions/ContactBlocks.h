@@ -110,7 +110,7 @@ struct PairContactBlock {
     alignas(64) double separationZ[capacity];         ///< the same, z
     alignas(64) double radiusI[capacity];             ///< r_i
     alignas(64) double radiusJ[capacity];             ///< r_j
-    alignas(64) double inverseMassSum[capacity];      ///< 1/m_i + 1/m_j
+    alignas(64) double reducedMass[capacity];         ///< 1 / (1/m_i + 1/m_j), the list's
     alignas(64) double velocityDifferenceX[capacity]; ///< v_i - v_j, x
     alignas(64) double velocityDifferenceY[capacity]; ///< the same, y
     alignas(64) double velocityDifferenceZ[capacity]; ///< the same, z
@@ -204,29 +204,27 @@ struct WallContactBlock {
 struct RowParticle {
     /// Reads particle i.
     RowParticle(const ParticleHandler& particles, std::uint32_t i)
-        : index(i), radius(particles.radius[i]), inverseMass(particles.inverseMass[i]),
-          velocity(particles.velocity[i]), angularVelocity(particles.angularVelocity[i]),
-          species(particles.species[i]) {}
+        : index(i), radius(particles.radius[i]), velocity(particles.velocity[i]),
+          angularVelocity(particles.angularVelocity[i]), species(particles.species[i]) {}
     std::uint32_t index;  ///< i
     double radius;        ///< r_i
-    double inverseMass;   ///< 1 / m_i
     Vec3 velocity;        ///< v_i
     Vec3 angularVelocity; ///< omega_i
     SpeciesIndex species; ///< the species of i
 };
 
-/// Appends the touching pair (i, j), entry e of the neighbour list with spring `spring`, to the
-/// block. `separation` is x_i - x_j as the caller's touch test computed it.
+/// Appends the touching pair (i, j), entry e of the neighbour list with reduced mass `reducedMass`
+/// and spring `spring`, to the block. `separation` is x_i - x_j as the caller's touch test computed it.
 template <bool Friction>
-[[gnu::always_inline]] inline void appendPair(PairContactBlock& b, const ParticleHandler& particles,
-                                              const SpeciesHandler& species, const RowParticle& first,
-                                              std::uint32_t j, std::uint32_t e, const Vec3& separation,
-                                              double distanceSquared, double radiusSum, const Vec3& spring) {
+[[gnu::always_inline]] inline void
+appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesHandler& species,
+           const RowParticle& first, std::uint32_t j, std::uint32_t e, const Vec3& separation,
+           double distanceSquared, double radiusSum, double reducedMass, const Vec3& spring) {
     stagePair(b, first.index, j, e, separation, distanceSquared, radiusSum);
     const std::size_t k = b.count++;
     b.radiusI[k] = first.radius;
     b.radiusJ[k] = particles.radius[j];
-    b.inverseMassSum[k] = first.inverseMass + particles.inverseMass[j];
+    b.reducedMass[k] = reducedMass;
     const Vec3& vj = particles.velocity[j];
     b.velocityDifferenceX[k] = first.velocity.x() - vj.x();
     b.velocityDifferenceY[k] = first.velocity.y() - vj.y();
@@ -297,21 +295,21 @@ template <bool Friction, bool SomePartnersElsewhere = false>
 }
 
 /// Fills in the inputs of the block's staged pairs (stagePair set their indices and geometry):
-/// radii, masses, velocities, and with friction the angular velocities and the stored springs.
+/// radii, the list's reduced masses, velocities, and with friction the angular velocities and the
+/// stored springs.
 template <bool Friction>
 inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particles,
-                             const SpeciesHandler& species, const Vec3* springs) {
+                             const SpeciesHandler& species, const double* reducedMass, const Vec3* springs) {
     const Vec3* const velocity = particles.velocity.data();
     const Vec3* const angularVelocity = particles.angularVelocity.data();
     const double* const radius = particles.radius.data();
-    const double* const inverseMass = particles.inverseMass.data();
     const SpeciesIndex* const speciesOf = particles.species.data();
     for (std::size_t k = 0; k < b.count; ++k) {
         const std::uint32_t i = b.first[k];
         const std::uint32_t j = b.second[k];
         b.radiusI[k] = radius[i];
         b.radiusJ[k] = radius[j];
-        b.inverseMassSum[k] = inverseMass[i] + inverseMass[j];
+        b.reducedMass[k] = reducedMass[b.entry[k]];
         const Vec3& vi = velocity[i];
         const Vec3& vj = velocity[j];
         b.velocityDifferenceX[k] = vi.x() - vj.x();

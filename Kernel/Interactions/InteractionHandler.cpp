@@ -190,6 +190,7 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
     pairs_.partner.clear();
     pairs_.owner.clear();
     pairs_.spring.clear();
+    pairs_.reducedMass.clear();
     pairs_.longestReach = 0;
     SpringMerger merger(carried);
     for (std::size_t i = 0; i < n; ++i) {
@@ -211,7 +212,9 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
                 std::max(pairs_.longestReach, pairs_.partner.back() - static_cast<std::uint32_t>(i));
         }
         for (std::size_t e = rowBegin; e < pairs_.partner.size(); ++e) {
-            pairs_.spring.push_back(merger.take(static_cast<std::uint32_t>(i), pairs_.partner[e]));
+            const std::uint32_t j = pairs_.partner[e];
+            pairs_.spring.push_back(merger.take(static_cast<std::uint32_t>(i), j));
+            pairs_.reducedMass.push_back(1.0 / (particles.inverseMass[i] + particles.inverseMass[j]));
         }
         pairs_.rowStart[i + 1] = static_cast<std::uint32_t>(pairs_.partner.size());
         pairs_.owner.resize(pairs_.partner.size(), static_cast<std::uint32_t>(i));
@@ -423,6 +426,7 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
     const std::uint32_t* const rowStart = pairs_.rowStart.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
+    const double* const reducedMass = pairs_.reducedMass.data();
     for (std::uint32_t i = begin; i < end; ++i) {
         const Vec3 xi = position[i];
         const RowParticle row(particles, i);
@@ -438,7 +442,7 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
                 continue;
             }
             appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared, radiusSum,
-                                 spring[e]);
+                                 reducedMass[e], spring[e]);
             if (block.full()) {
                 evaluatePairs<Friction>(block, particles, timeStep, spring);
             }
@@ -474,7 +478,7 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
     std::size_t staged = 0;
     auto evaluateBlock = [&] {
         block.count = staged;
-        gatherPairInputs<Friction>(block, particles, species, spring);
+        gatherPairInputs<Friction>(block, particles, species, pairs_.reducedMass.data(), spring);
         evaluatePairBlock(block, Friction, timeStep);
         addPairBlockContactByContact<Friction>(block, particles, spring);
         staged = 0;

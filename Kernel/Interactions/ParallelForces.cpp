@@ -256,6 +256,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     const std::uint32_t* const rowStart = pairs_.rowStart.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
+    const double* const reducedMass = pairs_.reducedMass.data();
     Vec3* const pairForce = pairForce_.data();
     Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
@@ -322,7 +323,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     continue;
                 }
                 appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
-                                     radiusSum, spring[e]);
+                                     radiusSum, reducedMass[e], spring[e]);
                 if (block.full()) {
                     storeCrossing();
                 }
@@ -445,7 +446,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     }
                     block.updatesPartner[block.count] = 1;
                     appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
-                                         radiusSum, spring[e]);
+                                         radiusSum, reducedMass[e], spring[e]);
                     if (block.full()) {
                         addBlock();
                     }

@@ -89,12 +89,16 @@ TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
                         const double radiusSum = particles.radius[i] + particles.radius[i + 1];
                         const auto e = static_cast<std::uint32_t>(k);
                         const double distanceSquared = separation.squaredNorm();
+                        const double reducedMass =
+                            1.0 / (particles.inverseMass[i] + particles.inverseMass[i + 1]);
                         if (friction) {
                             appendPair<true>(block, particles, species, RowParticle(particles, i), i + 1, e,
-                                             separation, distanceSquared, radiusSum, blockSprings[k]);
+                                             separation, distanceSquared, radiusSum, reducedMass,
+                                             blockSprings[k]);
                         } else {
                             appendPair<false>(block, particles, species, RowParticle(particles, i), i + 1, e,
-                                              separation, distanceSquared, radiusSum, blockSprings[k]);
+                                              separation, distanceSquared, radiusSum, reducedMass,
+                                              blockSprings[k]);
                         }
                     }
                     evaluatePairBlock(block, friction, dt);
