@@ -32,6 +32,9 @@ struct ContactLawLanes {
     const LinearViscoelasticFrictionLaw* laws[capacity]; ///< each contact's law, set by the gather
     /// The law of every contact if they share one, else null (and the lanes below hold them).
     const LinearViscoelasticFrictionLaw* shared = nullptr;
+    /// The law of every contact, when the block's filler knows it in advance (all particles of one
+    /// species): laws[] is then left unset. settle() takes it and clears it for the next filling.
+    const LinearViscoelasticFrictionLaw* known = nullptr;
     alignas(64) double usesReducedMass[capacity];  ///< 1 if the mass scale is the effective mass, else 0
     alignas(64) double referenceMass[capacity];    ///< the mass scale otherwise
     alignas(64) double stiffnessPerMass[capacity]; ///< k per unit mass scale
@@ -42,6 +45,11 @@ struct ContactLawLanes {
 
     /// After laws[0, count) are set: finds whether they share one law, or copies them into lanes.
     void settle(std::size_t count) {
+        if (known != nullptr) {
+            shared = known;
+            known = nullptr;
+            return;
+        }
         shared = count > 0 ? laws[0] : nullptr;
         for (std::size_t k = 1; k < count; ++k) {
             if (laws[k] != shared) {
@@ -295,11 +303,12 @@ template <bool Friction, bool SomePartnersElsewhere = false>
 }
 
 /// Fills in the inputs of the block's staged pairs (stagePair set their indices and geometry):
-/// radii, the list's reduced masses, velocities, and with friction the angular velocities and the
-/// stored springs.
+/// radii, the list's reduced masses, velocities, with friction the angular velocities and the
+/// stored springs, and each pair's law, or `commonLaw` for all if it is not null.
 template <bool Friction>
 inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particles,
-                             const SpeciesHandler& species, const double* reducedMass, const Vec3* springs) {
+                             const SpeciesHandler& species, const LinearViscoelasticFrictionLaw* commonLaw,
+                             const double* reducedMass, const Vec3* springs) {
     const Vec3* const velocity = particles.velocity.data();
     const Vec3* const angularVelocity = particles.angularVelocity.data();
     const double* const radius = particles.radius.data();
@@ -329,8 +338,11 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
             b.springY[k] = spring.y();
             b.springZ[k] = spring.z();
         }
-        b.law.laws[k] = &species.pairLaw(speciesOf[i], speciesOf[j]);
+        if (commonLaw == nullptr) {
+            b.law.laws[k] = &species.pairLaw(speciesOf[i], speciesOf[j]);
+        }
     }
+    b.law.known = commonLaw;
 }
 
 /// addPairBlock contact by contact: the same sums in the same order, without keeping a row's sums
@@ -356,12 +368,13 @@ template <bool Friction>
 }
 
 /// Appends the touching contact of particle i with `wall` (entry e of the wall's candidate list,
-/// spring `spring`) to the block.
+/// spring `spring`) to the block. With a `commonLaw` (the law of every particle with this wall),
+/// the contact's law is not looked up.
 template <bool Friction>
-[[gnu::always_inline]] inline void appendWallContact(WallContactBlock& b, const ParticleHandler& particles,
-                                                     const SpeciesHandler& species, const InfiniteWall& wall,
-                                                     std::uint32_t i, std::uint32_t e, double overlap,
-                                                     const Vec3& spring) {
+[[gnu::always_inline]] inline void
+appendWallContact(WallContactBlock& b, const ParticleHandler& particles, const SpeciesHandler& species,
+                  const InfiniteWall& wall, const LinearViscoelasticFrictionLaw* commonLaw, std::uint32_t i,
+                  std::uint32_t e, double overlap, const Vec3& spring) {
     const std::size_t k = b.count++;
     b.particle[k] = i;
     b.entry[k] = e;
@@ -386,7 +399,9 @@ template <bool Friction>
         b.springY[k] = spring.y();
         b.springZ[k] = spring.z();
     }
-    b.law.laws[k] = &species.pairLaw(particles.species[i], wall.species());
+    if (commonLaw == nullptr) {
+        b.law.laws[k] = &species.pairLaw(particles.species[i], wall.species());
+    }
 }
 
 /// Adds an evaluated wall block to its particles in block order, hands the wall's shares to the
@@ -415,13 +430,16 @@ void evaluatePairBlock(PairContactBlock& block, bool friction, double timeStep);
 /// wallContactForce<Friction>, and the wall's torque as the serial wall loop computes it.
 void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall, bool friction, double timeStep);
 
-/// Evaluates a block of wall contacts (if it holds any) and adds it (addWallBlock).
+/// Evaluates a block of wall contacts (if it holds any) and adds it (addWallBlock). `commonLaw`:
+/// as for appendWallContact.
 template <bool Friction>
 void evaluateAndAddWallBlock(WallContactBlock& block, ParticleHandler& particles, const InfiniteWall& wall,
-                             Vec3* springs, WallBlockAccumulator& wallSums, double timeStep) {
+                             const LinearViscoelasticFrictionLaw* commonLaw, Vec3* springs,
+                             WallBlockAccumulator& wallSums, double timeStep) {
     if (block.count == 0) {
         return;
     }
+    block.law.known = commonLaw;
     evaluateWallBlock(block, wall, Friction, timeStep);
     addWallBlock<Friction>(block, particles, springs, wallSums);
 }

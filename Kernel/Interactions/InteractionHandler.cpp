@@ -192,6 +192,12 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
     pairs_.spring.clear();
     pairs_.reducedMass.clear();
     pairs_.longestReach = 0;
+    commonSpecies_.reset();
+    if (!particles.species.empty() &&
+        std::all_of(particles.species.begin(), particles.species.end(),
+                    [&](SpeciesIndex s) { return s == particles.species.front(); })) {
+        commonSpecies_ = particles.species.front();
+    }
     SpringMerger merger(carried);
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3& xi = particles.position[i];
@@ -473,12 +479,14 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
     const std::uint32_t* const owner = pairs_.owner.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
+    const LinearViscoelasticFrictionLaw* const commonLaw =
+        commonSpecies_ ? &species.pairLaw(*commonSpecies_, *commonSpecies_) : nullptr;
     // The count lives in a register while pairs are staged: kept in the block, each pair's
     // store and the next pair's load of it would chain the loop's iterations through memory.
     std::size_t staged = 0;
     auto evaluateBlock = [&] {
         block.count = staged;
-        gatherPairInputs<Friction>(block, particles, species, pairs_.reducedMass.data(), spring);
+        gatherPairInputs<Friction>(block, particles, species, commonLaw, pairs_.reducedMass.data(), spring);
         evaluatePairBlock(block, Friction, timeStep);
         addPairBlockContactByContact<Friction>(block, particles, spring);
         staged = 0;
@@ -516,6 +524,8 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
         const InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];
         WallBlockAccumulator wallSums(wallSums_[wi], begin, end);
+        const LinearViscoelasticFrictionLaw* const commonLaw =
+            commonSpecies_ ? &species.pairLaw(*commonSpecies_, wall.species()) : nullptr;
         const auto first = static_cast<std::size_t>(
             std::lower_bound(list.particle.begin(), list.particle.end(), begin) - list.particle.begin());
         block.count = 0;
@@ -528,14 +538,15 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
                 }
                 continue;
             }
-            appendWallContact<Friction>(block, particles, species, wall, i, static_cast<std::uint32_t>(k),
-                                        overlap, list.spring[k]);
+            appendWallContact<Friction>(block, particles, species, wall, commonLaw, i,
+                                        static_cast<std::uint32_t>(k), overlap, list.spring[k]);
             if (block.full()) {
-                evaluateAndAddWallBlock<Friction>(block, particles, wall, list.spring.data(), wallSums,
-                                                  timeStep);
+                evaluateAndAddWallBlock<Friction>(block, particles, wall, commonLaw, list.spring.data(),
+                                                  wallSums, timeStep);
             }
         }
-        evaluateAndAddWallBlock<Friction>(block, particles, wall, list.spring.data(), wallSums, timeStep);
+        evaluateAndAddWallBlock<Friction>(block, particles, wall, commonLaw, list.spring.data(), wallSums,
+                                          timeStep);
         wallSums.finish();
     }
 }

@@ -314,6 +314,9 @@ private:
     PairList pairs_;
     std::vector<WallCandidateList> wallLists_;
     std::vector<Vec3> positionAtBuild_;
+    /// The species of every particle at the last build, if they all have the same one (a single
+    /// grain species, the usual case): the force loops then know each block's law in advance.
+    std::optional<SpeciesIndex> commonSpecies_;
     std::vector<double> wallOffsetAtBuild_; ///< n . origin of each wall at the last build
     std::vector<StoredSpring> pendingPairSprings_;
     std::vector<StoredSpring> pendingWallSprings_;

@@ -171,9 +171,11 @@ TEST(ContactBlocks, WallBlockMatchesTheScalarKernelBitForBit) {
                 const auto i = static_cast<std::uint32_t>(k);
                 const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
                 if (friction) {
-                    appendWallContact<true>(block, particles, species, wall, i, i, overlap, springs[k]);
+                    appendWallContact<true>(block, particles, species, wall, nullptr, i, i, overlap,
+                                            springs[k]);
                 } else {
-                    appendWallContact<false>(block, particles, species, wall, i, i, overlap, springs[k]);
+                    appendWallContact<false>(block, particles, species, wall, nullptr, i, i, overlap,
+                                             springs[k]);
                 }
             }
             evaluateWallBlock(block, wall, friction, 2e-6);
