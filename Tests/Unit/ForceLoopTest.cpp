@@ -5,10 +5,13 @@
 // checks that staging: that exactly the touching pairs are evaluated, with their own inputs, that
 // open pairs forget their springs and that touching ones store the advanced spring back, on one
 // thread and on two (whose rows below a range's wait row take the same loop), with and without
-// friction. And that the automatic choice picks the faster loop of a trial.
+// friction. With two grain species and a wall, the loops look up each contact's law; with one,
+// they hand every block the common law; both must give the kernels' bits. And that the automatic
+// choice picks the faster loop of a trial.
 
 #include "Interactions/ContactKernels.h"
 #include "Interactions/InteractionHandler.h"
+#include "Walls/InfiniteWall.h"
 
 #include <gtest/gtest.h>
 
@@ -23,36 +26,51 @@ bool sameBits(const Vec3& a, const Vec3& b) {
     return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
 }
 
-SpeciesHandler grainSpecies(double friction) {
-    LinearViscoelasticFrictionLaw::Parameters law;
-    law.contactTime = 1e-4;
-    law.restitution = 0.8;
-    law.slidingFriction = friction;
+LinearViscoelasticFrictionLaw law(double contactTime, double restitution, double friction) {
+    LinearViscoelasticFrictionLaw::Parameters parameters;
+    parameters.contactTime = contactTime;
+    parameters.restitution = restitution;
+    parameters.slidingFriction = friction;
+    return LinearViscoelasticFrictionLaw(parameters);
+}
+
+/// One grain species (index 0); with `moreSpecies`, a second, softer grain species (1) and a wall
+/// species (2), so that the pairs and wall contacts have several laws.
+SpeciesHandler grainSpecies(double friction, bool moreSpecies = false) {
     SpeciesHandler species;
-    species.add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
+    species.add({"grain", 2500.0, law(1e-4, 0.8, friction)});
+    if (moreSpecies) {
+        species.add({"soft grain", 2000.0, law(2e-4, 0.6, 0.5 * friction)});
+        species.add({"wall", 2500.0, law(1.5e-4, 0.7, friction)});
+    }
     return species;
 }
 
 /// 1500 grains of d = 5 mm +-5 % at random in a 4 x 4 x 4 cm box: a dense random set in which
 /// about half of the neighbour list's pairs overlap, with random velocities and spins.
-ParticleHandler randomGrains(std::mt19937_64& random) {
+/// With `twoSpecies`, every third grain is of species 1.
+ParticleHandler randomGrains(std::mt19937_64& random, bool twoSpecies = false) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     ParticleHandler particles;
     for (int k = 0; k < 1500; ++k) {
         const Vec3 x(0.04 * unit(random), 0.04 * unit(random), 0.04 * unit(random));
         const Vec3 v(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
         const Vec3 omega = 100.0 * Vec3(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
-        particles.add(x, 2.5e-3 * (0.95 + 0.1 * unit(random)), 0, 2500.0, 0.1 * v, omega);
+        const SpeciesIndex kind = twoSpecies && k % 3 == 0 ? 1 : 0;
+        particles.add(x, 2.5e-3 * (0.95 + 0.1 * unit(random)), kind, 2500.0, 0.1 * v, omega);
     }
     return particles;
 }
 
-/// The scalar kernels over the handler's list in the serial order. `springs` (the list's, before
-/// the step) are advanced as the step advances them. Returns the forces; `torques` gets the torques.
+/// The scalar kernels over the handler's list in the serial order (each particle: m g, its pairs in
+/// list order, then its wall contacts wall by wall). `springs` (the list's, before the step) and
+/// `wallSprings` (per wall and particle) are advanced as the step advances them. Returns the
+/// forces; `torques` gets the torques.
 template <bool Friction>
 std::vector<Vec3> referenceForces(const ParticleHandler& particles, const PairList& list,
-                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep,
-                                  std::vector<Vec3>& springs, std::vector<Vec3>& torques) {
+                                  const WallHandler& walls, const SpeciesHandler& species,
+                                  const Vec3& gravity, double timeStep, std::vector<Vec3>& springs,
+                                  std::vector<std::vector<Vec3>>& wallSprings, std::vector<Vec3>& torques) {
     std::vector<Vec3> forces(particles.size());
     torques.assign(particles.size(), Vec3::Zero());
     for (std::size_t p = 0; p < particles.size(); ++p) {
@@ -72,18 +90,32 @@ std::vector<Vec3> referenceForces(const ParticleHandler& particles, const PairLi
             torques[j] += contact.torqueOnSecond;
         }
     }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        for (std::uint32_t p = 0; p < particles.size(); ++p) {
+            const ContactForce contact =
+                wallContactForce<Friction>(particles, p, walls[w], wallSprings[w][p], species, timeStep);
+            if (contact.touching) {
+                forces[p] += contact.force;
+                torques[p] += contact.torqueOnFirst;
+            }
+        }
+    }
     return forces;
 }
 
 /// Two steps of forces on the random grains (the second with the springs of the first, after the
 /// grains moved by up to a tenth of a diameter, so that some contacts open and some close), each
 /// compared with the reference bit for bit.
+/// With `moreSpecies`, two grain species (grainSpecies) and a floor of the wall species at z = 0.
 template <bool Friction>
-void expectTheScalarKernelsBits(unsigned threads, PairLoop loop) {
+void expectTheScalarKernelsBits(unsigned threads, PairLoop loop, bool moreSpecies = false) {
     std::mt19937_64 random(11);
-    ParticleHandler particles = randomGrains(random);
-    const SpeciesHandler species = grainSpecies(Friction ? 0.5 : 0.0);
+    ParticleHandler particles = randomGrains(random, moreSpecies);
+    const SpeciesHandler species = grainSpecies(Friction ? 0.5 : 0.0, moreSpecies);
     WallHandler walls;
+    if (moreSpecies) {
+        walls.emplace<InfiniteWall>("floor", 2, Vec3(0, 0, -1), Vec3(0, 0, 0));
+    }
     InteractionHandler handler;
     handler.setThreadCount(threads);
     handler.setPairLoop(loop);
@@ -101,6 +133,7 @@ void expectTheScalarKernelsBits(unsigned threads, PairLoop loop) {
     }
     std::size_t touching = 0;
     std::size_t opened = 0;
+    std::size_t wallTouching = 0;
     for (int step = 0; step < 2; ++step) {
         if (step == 1) {
             std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -118,9 +151,16 @@ void expectTheScalarKernelsBits(unsigned threads, PairLoop loop) {
             touching += touches ? 1 : 0;
             opened += !touches && springs[e].squaredNorm() > 0.0 ? 1 : 0;
         }
+        std::vector<std::vector<Vec3>> wallSprings(walls.size(), std::vector<Vec3>(particles.size()));
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+            for (std::uint32_t p = 0; p < particles.size(); ++p) {
+                wallSprings[w][p] = handler.wallSpring(w, p);
+                wallTouching += particles.position[p].z() < particles.radius[p] ? 1 : 0;
+            }
+        }
         std::vector<Vec3> torques;
-        const std::vector<Vec3> forces =
-            referenceForces<Friction>(particles, list, species, gravity, timeStep, springs, torques);
+        const std::vector<Vec3> forces = referenceForces<Friction>(particles, list, walls, species, gravity,
+                                                                   timeStep, springs, wallSprings, torques);
         handler.computeForces(particles, walls, species, gravity, timeStep);
         ASSERT_EQ(handler.pairLoopInUse(), loop);
         for (std::size_t p = 0; p < particles.size(); ++p) {
@@ -130,6 +170,11 @@ void expectTheScalarKernelsBits(unsigned threads, PairLoop loop) {
         for (std::size_t e = 0; e < springs.size(); ++e) {
             ASSERT_TRUE(sameBits(springs[e], handler.pairList().spring[e])) << "spring of entry " << e;
         }
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+            for (std::uint32_t p = 0; p < particles.size(); ++p) {
+                ASSERT_TRUE(sameBits(wallSprings[w][p], handler.wallSpring(w, p))) << "wall spring of " << p;
+            }
+        }
     }
     // The scene must exercise the loop: many touching and many open pairs, and (with friction)
     // open pairs whose stored spring the step must clear.
@@ -137,6 +182,9 @@ void expectTheScalarKernelsBits(unsigned threads, PairLoop loop) {
     EXPECT_GT(handler.pairList().size() * 2 - touching, 2000u);
     if (Friction) {
         EXPECT_GT(opened, 50u);
+    }
+    if (moreSpecies) {
+        EXPECT_GT(wallTouching, 100u); // over the two steps
     }
 }
 
@@ -155,6 +203,14 @@ TEST(ForceLoop, FrictionlessForcesAreTheScalarKernelsBitForBit) {
 TEST(ForceLoop, TwoThreadsGiveTheScalarKernelsBitForBit) {
     expectTheScalarKernelsBits<true>(2, PairLoop::rows);
     expectTheScalarKernelsBits<true>(2, PairLoop::branchFree);
+}
+
+TEST(ForceLoop, SeveralSpeciesAndAWallGiveTheScalarKernelsBitForBit) {
+    for (const unsigned threads : {1u, 2u}) {
+        expectTheScalarKernelsBits<true>(threads, PairLoop::rows, true);
+        expectTheScalarKernelsBits<true>(threads, PairLoop::branchFree, true);
+    }
+    expectTheScalarKernelsBits<false>(1, PairLoop::branchFree, true);
 }
 
 TEST(ForceLoop, SwitchingBetweenThePairLoopsKeepsTheBits) {
