@@ -313,8 +313,10 @@ template <bool Friction, class Law>
 
 } // namespace
 
-JANSSEN_VECTOR_CLONES void evaluatePairBlock(PairContactBlock& block, bool friction, double timeStep) {
-    block.law.settle(block.count);
+JANSSEN_VECTOR_CLONES void evaluatePairBlock(PairContactBlock& block,
+                                             const LinearViscoelasticFrictionLaw* commonLaw, bool friction,
+                                             double timeStep) {
+    block.law.settle(block.count, commonLaw);
     if (block.law.shared != nullptr) {
         const SharedLaw law(*block.law.shared);
         friction ? evaluatePairs<true>(block, law, timeStep) : evaluatePairs<false>(block, law, timeStep);
@@ -324,9 +326,10 @@ JANSSEN_VECTOR_CLONES void evaluatePairBlock(PairContactBlock& block, bool frict
     }
 }
 
-JANSSEN_VECTOR_CLONES void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall, bool friction,
+JANSSEN_VECTOR_CLONES void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall,
+                                             const LinearViscoelasticFrictionLaw* commonLaw, bool friction,
                                              double timeStep) {
-    block.law.settle(block.count);
+    block.law.settle(block.count, commonLaw);
     const Vec3& n = wall.normal();
     const Vec3& o = wall.origin();
     if (block.law.shared != nullptr) {

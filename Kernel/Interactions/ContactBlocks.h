@@ -32,9 +32,6 @@ struct ContactLawLanes {
     const LinearViscoelasticFrictionLaw* laws[capacity]; ///< each contact's law, set by the gather
     /// The law of every contact if they share one, else null (and the lanes below hold them).
     const LinearViscoelasticFrictionLaw* shared = nullptr;
-    /// The law of every contact, when the block's filler knows it in advance (all particles of one
-    /// species): laws[] is then left unset. settle() takes it and clears it for the next filling.
-    const LinearViscoelasticFrictionLaw* known = nullptr;
     alignas(64) double usesReducedMass[capacity];  ///< 1 if the mass scale is the effective mass, else 0
     alignas(64) double referenceMass[capacity];    ///< the mass scale otherwise
     alignas(64) double stiffnessPerMass[capacity]; ///< k per unit mass scale
@@ -43,11 +40,12 @@ struct ContactLawLanes {
     alignas(64) double tangentialDampingRatio[capacity];   ///< gamma_t / gamma_n
     alignas(64) double slidingFriction[capacity];          ///< Coulomb mu
 
-    /// After laws[0, count) are set: finds whether they share one law, or copies them into lanes.
-    void settle(std::size_t count) {
-        if (known != nullptr) {
-            shared = known;
-            known = nullptr;
+    /// With a `commonLaw` (the law of every contact, known to the caller: laws[] is then unset),
+    /// takes it; otherwise, after laws[0, count) are set, finds whether they share one law, or
+    /// copies them into lanes.
+    void settle(std::size_t count, const LinearViscoelasticFrictionLaw* commonLaw) {
+        if (commonLaw != nullptr) {
+            shared = commonLaw;
             return;
         }
         shared = count > 0 ? laws[0] : nullptr;
@@ -222,12 +220,15 @@ struct RowParticle {
 };
 
 /// Appends the touching pair (i, j), entry e of the neighbour list with reduced mass `reducedMass`
-/// and spring `spring`, to the block. `separation` is x_i - x_j as the caller's touch test computed it.
+/// and spring `spring`, to the block. `separation` is x_i - x_j as the caller's touch test computed
+/// it. With a `commonLaw` (the law of every pair: all particles of one species), the pair's law
+/// is not looked up; the block is then evaluated with that law.
 template <bool Friction>
 [[gnu::always_inline]] inline void
 appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesHandler& species,
-           const RowParticle& first, std::uint32_t j, std::uint32_t e, const Vec3& separation,
-           double distanceSquared, double radiusSum, double reducedMass, const Vec3& spring) {
+           const LinearViscoelasticFrictionLaw* commonLaw, const RowParticle& first, std::uint32_t j,
+           std::uint32_t e, const Vec3& separation, double distanceSquared, double radiusSum,
+           double reducedMass, const Vec3& spring) {
     stagePair(b, first.index, j, e, separation, distanceSquared, radiusSum);
     const std::size_t k = b.count++;
     b.radiusI[k] = first.radius;
@@ -249,7 +250,9 @@ appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesH
         b.springY[k] = spring.y();
         b.springZ[k] = spring.z();
     }
-    b.law.laws[k] = &species.pairLaw(first.species, particles.species[j]);
+    if (commonLaw == nullptr) {
+        b.law.laws[k] = &species.pairLaw(first.species, particles.species[j]);
+    }
 }
 
 /// Adds an evaluated block to the particles in block order (+force and torque to i, -force and
@@ -342,7 +345,6 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
             b.law.laws[k] = &species.pairLaw(speciesOf[i], speciesOf[j]);
         }
     }
-    b.law.known = commonLaw;
 }
 
 /// addPairBlock contact by contact: the same sums in the same order, without keeping a row's sums
@@ -423,12 +425,16 @@ template <bool Friction>
 }
 
 /// Evaluates every contact of the block (the frictional law with rotation, or the frictionless
-/// one) and advances the springs by timeStep. Bit for bit pairContactForce<Friction>.
-void evaluatePairBlock(PairContactBlock& block, bool friction, double timeStep);
+/// one) and advances the springs by timeStep. Bit for bit pairContactForce<Friction>. `commonLaw`:
+/// the law of every contact, if the block was filled without a law per contact (see
+/// appendPair), else null.
+void evaluatePairBlock(PairContactBlock& block, const LinearViscoelasticFrictionLaw* commonLaw, bool friction,
+                       double timeStep);
 
 /// The same for a wall block; `wall` gives the normal and origin. Bit for bit
 /// wallContactForce<Friction>, and the wall's torque as the serial wall loop computes it.
-void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall, bool friction, double timeStep);
+void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall,
+                       const LinearViscoelasticFrictionLaw* commonLaw, bool friction, double timeStep);
 
 /// Evaluates a block of wall contacts (if it holds any) and adds it (addWallBlock). `commonLaw`:
 /// as for appendWallContact.
@@ -439,8 +445,7 @@ void evaluateAndAddWallBlock(WallContactBlock& block, ParticleHandler& particles
     if (block.count == 0) {
         return;
     }
-    block.law.known = commonLaw;
-    evaluateWallBlock(block, wall, Friction, timeStep);
+    evaluateWallBlock(block, wall, commonLaw, Friction, timeStep);
     addWallBlock<Friction>(block, particles, springs, wallSums);
 }
 

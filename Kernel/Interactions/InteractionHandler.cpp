@@ -39,13 +39,15 @@ private:
     std::size_t next_ = 0;
 };
 
-/// Evaluates and adds a block of touching pairs (ContactBlocks.h), then empties it.
+/// Evaluates and adds a block of touching pairs (ContactBlocks.h), then empties it. `commonLaw`:
+/// as for evaluatePairBlock.
 template <bool Friction>
-void evaluatePairs(PairContactBlock& block, ParticleHandler& particles, double timeStep, Vec3* springs) {
+void evaluatePairs(PairContactBlock& block, const LinearViscoelasticFrictionLaw* commonLaw,
+                   ParticleHandler& particles, double timeStep, Vec3* springs) {
     if (block.count == 0) {
         return;
     }
-    evaluatePairBlock(block, Friction, timeStep);
+    evaluatePairBlock(block, commonLaw, Friction, timeStep);
     addPairBlock<Friction>(block, particles, springs);
 }
 
@@ -433,6 +435,7 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
     const double* const reducedMass = pairs_.reducedMass.data();
+    const LinearViscoelasticFrictionLaw* const commonLaw = commonPairLaw(species);
     for (std::uint32_t i = begin; i < end; ++i) {
         const Vec3 xi = position[i];
         const RowParticle row(particles, i);
@@ -447,14 +450,14 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
                 }
                 continue;
             }
-            appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared, radiusSum,
-                                 reducedMass[e], spring[e]);
+            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, distanceSquared,
+                                 radiusSum, reducedMass[e], spring[e]);
             if (block.full()) {
-                evaluatePairs<Friction>(block, particles, timeStep, spring);
+                evaluatePairs<Friction>(block, commonLaw, particles, timeStep, spring);
             }
         }
     }
-    evaluatePairs<Friction>(block, particles, timeStep, spring);
+    evaluatePairs<Friction>(block, commonLaw, particles, timeStep, spring);
 }
 
 // The pairs of the rows [begin, end), without a branch on the data: a settled bed presents the
@@ -479,15 +482,14 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
     const std::uint32_t* const owner = pairs_.owner.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
-    const LinearViscoelasticFrictionLaw* const commonLaw =
-        commonSpecies_ ? &species.pairLaw(*commonSpecies_, *commonSpecies_) : nullptr;
+    const LinearViscoelasticFrictionLaw* const commonLaw = commonPairLaw(species);
     // The count lives in a register while pairs are staged: kept in the block, each pair's
     // store and the next pair's load of it would chain the loop's iterations through memory.
     std::size_t staged = 0;
     auto evaluateBlock = [&] {
         block.count = staged;
         gatherPairInputs<Friction>(block, particles, species, commonLaw, pairs_.reducedMass.data(), spring);
-        evaluatePairBlock(block, Friction, timeStep);
+        evaluatePairBlock(block, commonLaw, Friction, timeStep);
         addPairBlockContactByContact<Friction>(block, particles, spring);
         staged = 0;
     };
@@ -524,8 +526,7 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
         const InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];
         WallBlockAccumulator wallSums(wallSums_[wi], begin, end);
-        const LinearViscoelasticFrictionLaw* const commonLaw =
-            commonSpecies_ ? &species.pairLaw(*commonSpecies_, wall.species()) : nullptr;
+        const LinearViscoelasticFrictionLaw* const commonLaw = commonWallLaw(species, wall);
         const auto first = static_cast<std::size_t>(
             std::lower_bound(list.particle.begin(), list.particle.end(), begin) - list.particle.begin());
         block.count = 0;

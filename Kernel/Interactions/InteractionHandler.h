@@ -262,6 +262,15 @@ private:
                               const ParticleRangeAction& afterForces);
     void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
+    /// The law of every particle pair if all particles are of one species (commonSpecies_), else null.
+    const LinearViscoelasticFrictionLaw* commonPairLaw(const SpeciesHandler& species) const {
+        return commonSpecies_ ? &species.pairLaw(*commonSpecies_, *commonSpecies_) : nullptr;
+    }
+    /// The law of every particle with `wall` if all particles are of one species, else null.
+    const LinearViscoelasticFrictionLaw* commonWallLaw(const SpeciesHandler& species,
+                                                       const InfiniteWall& wall) const {
+        return commonSpecies_ ? &species.pairLaw(*commonSpecies_, wall.species()) : nullptr;
+    }
     void rebuildWalls(const ParticleHandler& particles, const WallHandler& walls,
                       std::vector<StoredSpring>& carried);
 

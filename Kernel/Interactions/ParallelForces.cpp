@@ -257,6 +257,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
     const double* const reducedMass = pairs_.reducedMass.data();
+    const LinearViscoelasticFrictionLaw* const commonLaw = commonPairLaw(species);
     Vec3* const pairForce = pairForce_.data();
     Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
@@ -281,7 +282,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             if (block.count == 0) {
                 return;
             }
-            evaluatePairBlock(block, Friction, timeStep);
+            evaluatePairBlock(block, commonLaw, Friction, timeStep);
             for (std::size_t k = 0; k < block.count; ++k) {
                 const std::uint32_t e = block.entry[k];
                 pairForce[e] = Vec3(block.forceX[k], block.forceY[k], block.forceZ[k]);
@@ -322,8 +323,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     }
                     continue;
                 }
-                appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
-                                     radiusSum, reducedMass[e], spring[e]);
+                appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation,
+                                     distanceSquared, radiusSum, reducedMass[e], spring[e]);
                 if (block.full()) {
                     storeCrossing();
                 }
@@ -361,7 +362,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             if (block.count == 0) {
                 return;
             }
-            evaluatePairBlock(block, Friction, timeStep);
+            evaluatePairBlock(block, commonLaw, Friction, timeStep);
             for (std::size_t b = 0; b < bufferedCount; ++b) {
                 const std::size_t k = bufferedSlots[b];
                 const std::uint32_t e = block.entry[k];
@@ -425,8 +426,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                         if (pairTouching[e]) {
                             // Any inputs will do for this slot's lanes: its results are replaced.
                             stagePair(block, i, j, e, Vec3(1, 0, 0), 1.0, 2.0);
-                            block.law.laws[block.count] =
-                                &species.pairLaw(particles.species[i], particles.species[j]);
+                            if (commonLaw == nullptr) {
+                                block.law.laws[block.count] =
+                                    &species.pairLaw(particles.species[i], particles.species[j]);
+                            }
                             block.updatesPartner[block.count] = 0;
                             bufferedSlots[bufferedCount++] = block.count++;
                             if (block.full()) {
@@ -445,8 +448,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                         continue;
                     }
                     block.updatesPartner[block.count] = 1;
-                    appendPair<Friction>(block, particles, species, row, j, e, separation, distanceSquared,
-                                         radiusSum, reducedMass[e], spring[e]);
+                    appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation,
+                                         distanceSquared, radiusSum, reducedMass[e], spring[e]);
                     if (block.full()) {
                         addBlock();
                     }

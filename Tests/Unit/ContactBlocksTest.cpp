@@ -92,16 +92,16 @@ TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
                         const double reducedMass =
                             1.0 / (particles.inverseMass[i] + particles.inverseMass[i + 1]);
                         if (friction) {
-                            appendPair<true>(block, particles, species, RowParticle(particles, i), i + 1, e,
-                                             separation, distanceSquared, radiusSum, reducedMass,
+                            appendPair<true>(block, particles, species, nullptr, RowParticle(particles, i),
+                                             i + 1, e, separation, distanceSquared, radiusSum, reducedMass,
                                              blockSprings[k]);
                         } else {
-                            appendPair<false>(block, particles, species, RowParticle(particles, i), i + 1, e,
-                                              separation, distanceSquared, radiusSum, reducedMass,
+                            appendPair<false>(block, particles, species, nullptr, RowParticle(particles, i),
+                                              i + 1, e, separation, distanceSquared, radiusSum, reducedMass,
                                               blockSprings[k]);
                         }
                     }
-                    evaluatePairBlock(block, friction, dt);
+                    evaluatePairBlock(block, nullptr, friction, dt);
                     for (std::size_t slot = 0; slot < block.count; ++slot) {
                         const std::size_t k = block.entry[slot];
                         const auto i = static_cast<std::uint32_t>(2 * k);
@@ -178,7 +178,7 @@ TEST(ContactBlocks, WallBlockMatchesTheScalarKernelBitForBit) {
                                              springs[k]);
                 }
             }
-            evaluateWallBlock(block, wall, friction, 2e-6);
+            evaluateWallBlock(block, wall, nullptr, friction, 2e-6);
             for (std::size_t slot = 0; slot < block.count; ++slot) {
                 const std::uint32_t i = block.particle[slot];
                 Vec3 spring = springs[i];
