@@ -172,11 +172,14 @@ template <bool Friction, class Law>
     const std::size_t count = b.count;
 #pragma omp simd
     for (std::size_t k = 0; k < count; ++k) {
-        const double distance = std::sqrt(b.distanceSquared[k]);
+        const double sx = b.separationX[k];
+        const double sy = b.separationY[k];
+        const double sz = b.separationZ[k];
+        const double distance = std::sqrt(sx * sx + sy * sy + sz * sz);
         const double nx = b.separationX[k] / distance;
         const double ny = b.separationY[k] / distance;
         const double nz = b.separationZ[k] / distance;
-        const double overlap = b.radiusSum[k] - distance;
+        const double overlap = (b.radiusI[k] + b.radiusJ[k]) - distance;
         const LaneLaw law = laws.normal(k, b.reducedMass[k]);
         const double armI = b.radiusI[k] - 0.5 * overlap;
         if constexpr (Friction) {

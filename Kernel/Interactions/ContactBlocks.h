@@ -108,8 +108,6 @@ struct PairContactBlock {
     std::uint32_t entry[capacity]; ///< the pair's index in the neighbour list (its spring)
     /// 0 if j belongs to another thread's range and gets its share elsewhere (parallel loops only).
     std::uint8_t updatesPartner[capacity];
-    alignas(64) double distanceSquared[capacity]; ///< |x_i - x_j|^2
-    alignas(64) double radiusSum[capacity];       ///< r_i + r_j
 
     alignas(64) double separationX[capacity];         ///< x_i - x_j, x
     alignas(64) double separationY[capacity];         ///< the same, y
@@ -185,25 +183,23 @@ struct WallContactBlock {
     bool full() const { return count == capacity; }
 };
 
-/// Writes pair (i, j)'s index and geometry into slot k of the block.
+/// Writes pair (i, j)'s index and separation into slot k of the block. (The kernel computes the
+/// distance and r_i + r_j again, with the same operations: storing them cost more, as every list
+/// pair is staged.)
 [[gnu::always_inline]] inline void stagePairAt(PairContactBlock& b, std::size_t k, std::uint32_t i,
-                                               std::uint32_t j, std::uint32_t e, const Vec3& separation,
-                                               double distanceSquared, double radiusSum) {
+                                               std::uint32_t j, std::uint32_t e, const Vec3& separation) {
     b.first[k] = i;
     b.second[k] = j;
     b.entry[k] = e;
     b.separationX[k] = separation.x();
     b.separationY[k] = separation.y();
     b.separationZ[k] = separation.z();
-    b.distanceSquared[k] = distanceSquared;
-    b.radiusSum[k] = radiusSum;
 }
 
-/// Writes pair (i, j)'s index and geometry into the next free slot without taking it.
+/// Writes pair (i, j)'s index and separation into the next free slot without taking it.
 [[gnu::always_inline]] inline void stagePair(PairContactBlock& b, std::uint32_t i, std::uint32_t j,
-                                             std::uint32_t e, const Vec3& separation, double distanceSquared,
-                                             double radiusSum) {
-    stagePairAt(b, b.count, i, j, e, separation, distanceSquared, radiusSum);
+                                             std::uint32_t e, const Vec3& separation) {
+    stagePairAt(b, b.count, i, j, e, separation);
 }
 
 /// What a pair needs of its first particle i, read once for its whole row of partners.
@@ -227,9 +223,8 @@ template <bool Friction>
 [[gnu::always_inline]] inline void
 appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesHandler& species,
            const LinearViscoelasticFrictionLaw* commonLaw, const RowParticle& first, std::uint32_t j,
-           std::uint32_t e, const Vec3& separation, double distanceSquared, double radiusSum,
-           double reducedMass, const Vec3& spring) {
-    stagePair(b, first.index, j, e, separation, distanceSquared, radiusSum);
+           std::uint32_t e, const Vec3& separation, double reducedMass, const Vec3& spring) {
+    stagePair(b, first.index, j, e, separation);
     const std::size_t k = b.count++;
     b.radiusI[k] = first.radius;
     b.radiusJ[k] = particles.radius[j];

@@ -450,8 +450,8 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
                 }
                 continue;
             }
-            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, distanceSquared,
-                                 radiusSum, reducedMass[e], spring[e]);
+            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, reducedMass[e],
+                                 spring[e]);
             if (block.full()) {
                 evaluatePairs<Friction>(block, commonLaw, particles, timeStep, spring);
             }
@@ -501,7 +501,7 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
         const double distanceSquared = separation.squaredNorm();
         const double radiusSum = radius[i] + radius[j];
         const bool touching = !(distanceSquared >= radiusSum * radiusSum);
-        stagePairAt(block, staged, i, j, e, separation, distanceSquared, radiusSum);
+        stagePairAt(block, staged, i, j, e, separation);
         if constexpr (Friction) {
             spring[e] = keptOrZero(touching, spring[e]); // an open contact forgets
         }

@@ -324,7 +324,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     continue;
                 }
                 appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation,
-                                     distanceSquared, radiusSum, reducedMass[e], spring[e]);
+                                     reducedMass[e], spring[e]);
                 if (block.full()) {
                     storeCrossing();
                 }
@@ -425,7 +425,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     if (j >= end) {
                         if (pairTouching[e]) {
                             // Any inputs will do for this slot's lanes: its results are replaced.
-                            stagePair(block, i, j, e, Vec3(1, 0, 0), 1.0, 2.0);
+                            stagePair(block, i, j, e, Vec3(1, 0, 0));
                             if (commonLaw == nullptr) {
                                 block.law.laws[block.count] =
                                     &species.pairLaw(particles.species[i], particles.species[j]);
@@ -449,7 +449,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                     }
                     block.updatesPartner[block.count] = 1;
                     appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation,
-                                         distanceSquared, radiusSum, reducedMass[e], spring[e]);
+                                         reducedMass[e], spring[e]);
                     if (block.full()) {
                         addBlock();
                     }

@@ -86,19 +86,15 @@ TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
                     for (std::size_t k = start; k < pairs && !block.full(); ++k) {
                         const auto i = static_cast<std::uint32_t>(2 * k);
                         const Vec3 separation = particles.position[i] - particles.position[i + 1];
-                        const double radiusSum = particles.radius[i] + particles.radius[i + 1];
                         const auto e = static_cast<std::uint32_t>(k);
-                        const double distanceSquared = separation.squaredNorm();
                         const double reducedMass =
                             1.0 / (particles.inverseMass[i] + particles.inverseMass[i + 1]);
                         if (friction) {
                             appendPair<true>(block, particles, species, nullptr, RowParticle(particles, i),
-                                             i + 1, e, separation, distanceSquared, radiusSum, reducedMass,
-                                             blockSprings[k]);
+                                             i + 1, e, separation, reducedMass, blockSprings[k]);
                         } else {
                             appendPair<false>(block, particles, species, nullptr, RowParticle(particles, i),
-                                              i + 1, e, separation, distanceSquared, radiusSum, reducedMass,
-                                              blockSprings[k]);
+                                              i + 1, e, separation, reducedMass, blockSprings[k]);
                         }
                     }
                     evaluatePairBlock(block, nullptr, friction, dt);
