@@ -300,7 +300,21 @@ template <bool Friction, bool SomePartnersElsewhere = false>
     return Vec3(keptOrZero(keep, spring.x()), keptOrZero(keep, spring.y()), keptOrZero(keep, spring.z()));
 }
 
-/// Fills in the inputs of the block's staged pairs (stagePair set their indices and geometry):
+/// Stores two lanes' values, `first` at lane k and `second` at lane k + 1 of `lanes`, with one
+/// 16-byte store.
+[[gnu::always_inline]] inline void storeTwoLanes(double* lanes, std::size_t k, double first, double second) {
+    Eigen::Map<Eigen::Vector2d>(lanes + k) = Eigen::Vector2d(first, second);
+}
+
+/// The vectors a (lane k) and b (lane k + 1) into the x, y and z lanes.
+[[gnu::always_inline]] inline void storeTwoLanes(double* x, double* y, double* z, std::size_t k,
+                                                 const Vec3& a, const Vec3& b) {
+    storeTwoLanes(x, k, a.x(), b.x());
+    storeTwoLanes(y, k, a.y(), b.y());
+    storeTwoLanes(z, k, a.z(), b.z());
+}
+
+/// Fills in the inputs of the block's staged pairs (stagePair set their indices and separation):
 /// radii, the list's reduced masses, velocities, with friction the angular velocities and the
 /// stored springs, and each pair's law, or `commonLaw` for all if it is not null.
 template <bool Friction>
@@ -311,33 +325,32 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
     const Vec3* const angularVelocity = particles.angularVelocity.data();
     const double* const radius = particles.radius.data();
     const SpeciesIndex* const speciesOf = particles.species.data();
-    for (std::size_t k = 0; k < b.count; ++k) {
-        const std::uint32_t i = b.first[k];
-        const std::uint32_t j = b.second[k];
-        b.radiusI[k] = radius[i];
-        b.radiusJ[k] = radius[j];
-        b.reducedMass[k] = reducedMass[b.entry[k]];
-        const Vec3& vi = velocity[i];
-        const Vec3& vj = velocity[j];
-        b.velocityDifferenceX[k] = vi.x() - vj.x();
-        b.velocityDifferenceY[k] = vi.y() - vj.y();
-        b.velocityDifferenceZ[k] = vi.z() - vj.z();
+    // Two contacts at a time: each array gets one 16-byte store for both instead of two 8-byte
+    // ones (the gather is bound by its stores). The lane after the last contact is scratch.
+    const std::size_t count = b.count;
+    for (std::size_t k = 0; k < count; k += 2) {
+        const bool pair = k + 1 < count;
+        const std::size_t k1 = pair ? k + 1 : k;
+        const std::uint32_t i0 = b.first[k];
+        const std::uint32_t j0 = b.second[k];
+        const std::uint32_t i1 = b.first[k1];
+        const std::uint32_t j1 = b.second[k1];
+        storeTwoLanes(b.radiusI, k, radius[i0], radius[i1]);
+        storeTwoLanes(b.radiusJ, k, radius[j0], radius[j1]);
+        storeTwoLanes(b.reducedMass, k, reducedMass[b.entry[k]], reducedMass[b.entry[k1]]);
+        storeTwoLanes(b.velocityDifferenceX, b.velocityDifferenceY, b.velocityDifferenceZ, k,
+                      velocity[i0] - velocity[j0], velocity[i1] - velocity[j1]);
         if constexpr (Friction) {
-            const Vec3& wi = angularVelocity[i];
-            const Vec3& wj = angularVelocity[j];
-            b.angularVelocityIX[k] = wi.x();
-            b.angularVelocityIY[k] = wi.y();
-            b.angularVelocityIZ[k] = wi.z();
-            b.angularVelocityJX[k] = wj.x();
-            b.angularVelocityJY[k] = wj.y();
-            b.angularVelocityJZ[k] = wj.z();
-            const Vec3& spring = springs[b.entry[k]];
-            b.springX[k] = spring.x();
-            b.springY[k] = spring.y();
-            b.springZ[k] = spring.z();
+            storeTwoLanes(b.angularVelocityIX, b.angularVelocityIY, b.angularVelocityIZ, k,
+                          angularVelocity[i0], angularVelocity[i1]);
+            storeTwoLanes(b.angularVelocityJX, b.angularVelocityJY, b.angularVelocityJZ, k,
+                          angularVelocity[j0], angularVelocity[j1]);
+            storeTwoLanes(b.springX, b.springY, b.springZ, k, springs[b.entry[k]], springs[b.entry[k1]]);
         }
-        if (commonLaw == nullptr) {
-            b.law.laws[k] = &species.pairLaw(speciesOf[i], speciesOf[j]);
+    }
+    if (commonLaw == nullptr) {
+        for (std::size_t k = 0; k < b.count; ++k) {
+            b.law.laws[k] = &species.pairLaw(speciesOf[b.first[k]], speciesOf[b.second[k]]);
         }
     }
 }
