@@ -176,9 +176,9 @@ template <bool Friction, class Law>
         const double sy = b.separationY[k];
         const double sz = b.separationZ[k];
         const double distance = std::sqrt(sx * sx + sy * sy + sz * sz);
-        const double nx = b.separationX[k] / distance;
-        const double ny = b.separationY[k] / distance;
-        const double nz = b.separationZ[k] / distance;
+        const double nx = sx / distance;
+        const double ny = sy / distance;
+        const double nz = sz / distance;
         const double overlap = (b.radiusI[k] + b.radiusJ[k]) - distance;
         const LaneLaw law = laws.normal(k, b.reducedMass[k]);
         const double armI = b.radiusI[k] - 0.5 * overlap;

@@ -326,11 +326,11 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
     const double* const radius = particles.radius.data();
     const SpeciesIndex* const speciesOf = particles.species.data();
     // Two contacts at a time: each array gets one 16-byte store for both instead of two 8-byte
-    // ones (the gather is bound by its stores). The lane after the last contact is scratch.
+    // ones (the gather is bound by its stores). With an odd count, the lane after the last
+    // contact gets a copy of it, which nothing reads.
     const std::size_t count = b.count;
     for (std::size_t k = 0; k < count; k += 2) {
-        const bool pair = k + 1 < count;
-        const std::size_t k1 = pair ? k + 1 : k;
+        const std::size_t k1 = k + 1 < count ? k + 1 : k; // an odd count: lane k twice
         const std::uint32_t i0 = b.first[k];
         const std::uint32_t j0 = b.second[k];
         const std::uint32_t i1 = b.first[k1];
@@ -349,7 +349,7 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
         }
     }
     if (commonLaw == nullptr) {
-        for (std::size_t k = 0; k < b.count; ++k) {
+        for (std::size_t k = 0; k < count; ++k) {
             b.law.laws[k] = &species.pairLaw(speciesOf[b.first[k]], speciesOf[b.second[k]]);
         }
     }
