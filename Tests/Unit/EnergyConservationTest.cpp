@@ -6,6 +6,7 @@
 //    opposite, act at a common contact point, and velocity Verlet conserves both sums exactly.
 
 #include "DPMBase.h"
+#include "LawTestSupport.h"
 #include "Particles/RandomInsertion.h"
 
 #include <gtest/gtest.h>
@@ -17,14 +18,6 @@
 using namespace janssen;
 
 namespace {
-
-LinearViscoelasticFrictionLaw makeLaw(double tc, double e, double mu) {
-    LinearViscoelasticFrictionLaw::Parameters p;
-    p.contactTime = tc;
-    p.restitution = e;
-    p.slidingFriction = mu;
-    return LinearViscoelasticFrictionLaw(p);
-}
 
 Vec3 angularMomentum(const ParticleHandler& p) {
     Vec3 sum = Vec3::Zero();

@@ -11,6 +11,7 @@
 
 #include "Interactions/ContactKernels.h"
 #include "Interactions/InteractionHandler.h"
+#include "LawTestSupport.h"
 #include "Walls/InfiniteWall.h"
 
 #include <gtest/gtest.h>
@@ -26,22 +27,14 @@ bool sameBits(const Vec3& a, const Vec3& b) {
     return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
 }
 
-LinearViscoelasticFrictionLaw law(double contactTime, double restitution, double friction) {
-    LinearViscoelasticFrictionLaw::Parameters parameters;
-    parameters.contactTime = contactTime;
-    parameters.restitution = restitution;
-    parameters.slidingFriction = friction;
-    return LinearViscoelasticFrictionLaw(parameters);
-}
-
 /// One grain species (index 0); with `moreSpecies`, a second, softer grain species (1) and a wall
 /// species (2), so that the pairs and wall contacts have several laws.
 SpeciesHandler grainSpecies(double friction, bool moreSpecies = false) {
     SpeciesHandler species;
-    species.add({"grain", 2500.0, law(1e-4, 0.8, friction)});
+    species.add({"grain", 2500.0, makeLaw(1e-4, 0.8, friction)});
     if (moreSpecies) {
-        species.add({"soft grain", 2000.0, law(2e-4, 0.6, 0.5 * friction)});
-        species.add({"wall", 2500.0, law(1.5e-4, 0.7, friction)});
+        species.add({"soft grain", 2000.0, makeLaw(2e-4, 0.6, 0.5 * friction)});
+        species.add({"wall", 2500.0, makeLaw(1.5e-4, 0.7, friction)});
     }
     return species;
 }
