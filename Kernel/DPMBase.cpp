@@ -270,9 +270,9 @@ void DPMBase::finishStep() {
 
 InteractionHandler::ParticleRangeMove DPMBase::particleMove() {
     // (The lambdas capture one word, which std::function holds without allocating.)
-    return [this](std::size_t begin, std::size_t end) {
+    return [this](std::size_t begin, std::size_t end, const Vec3* reference) {
         return kickAndDriftParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_, begin, end,
-                                         interactions_.positionsAtLastBuild(particles_.size()));
+                                         reference);
     };
 }
 

@@ -47,21 +47,23 @@ struct FlatArrays {
     }
 }
 
-/// The half kick of the velocities, the drift, and (if MeasureDisplacement) the largest squared
-/// displacement from the reference and the sum of all of them (a NaN or infinity anywhere makes
-/// the sum non-finite; the maximum alone would drop a NaN).
+/// The half kick of the velocities, the drift, the largest squared speed of the drift and (if
+/// MeasureDisplacement) the largest squared displacement from the reference, and the sum of all
+/// of these squares (a NaN or infinity anywhere makes the sum non-finite; the maxima alone would
+/// drop a NaN).
 template <bool MeasureDisplacement>
-[[gnu::always_inline]] inline void kickAndDriftVelocities(const FlatArrays& a, double halfTimeStep,
-                                                          double timeStep, std::size_t begin, std::size_t end,
-                                                          double& maxSquared, double& sumSquared) {
+[[gnu::always_inline]] inline void
+kickAndDriftVelocities(const FlatArrays& a, double halfTimeStep, double timeStep, std::size_t begin,
+                       std::size_t end, double& maxSquared, double& maxSpeedSquared, double& sumSquared) {
     double* __restrict const velocity = a.velocity;
     double* __restrict const position = a.position;
     const double* __restrict const force = a.force;
     const double* __restrict const inverseMass = a.inverseMass;
     const double* __restrict const reference = a.reference;
     double largest = 0.0;
+    double fastest = 0.0;
     double sum = 0.0;
-#pragma omp simd reduction(max : largest) reduction(+ : sum)
+#pragma omp simd reduction(max : largest, fastest) reduction(+ : sum)
     for (std::size_t i = begin; i < end; ++i) {
         const double scale = halfTimeStep * inverseMass[i];
         const double vx = velocity[3 * i] + scale * force[3 * i];
@@ -70,6 +72,9 @@ template <bool MeasureDisplacement>
         velocity[3 * i] = vx;
         velocity[3 * i + 1] = vy;
         velocity[3 * i + 2] = vz;
+        const double speedSquared = vx * vx + vy * vy + vz * vz;
+        fastest = std::max(fastest, speedSquared);
+        sum += speedSquared;
         const double x = position[3 * i] + timeStep * vx;
         const double y = position[3 * i + 1] + timeStep * vy;
         const double z = position[3 * i + 2] + timeStep * vz;
@@ -86,6 +91,7 @@ template <bool MeasureDisplacement>
         }
     }
     maxSquared = std::max(maxSquared, largest);
+    maxSpeedSquared = std::max(maxSpeedSquared, fastest);
     sumSquared += sum;
 }
 
@@ -99,11 +105,14 @@ JANSSEN_VECTOR_CLONES void kickRange(const FlatArrays& a, double halfTimeStep, b
 
 JANSSEN_VECTOR_CLONES void kickAndDriftRange(const FlatArrays& a, double halfTimeStep, double timeStep,
                                              bool rotation, std::size_t begin, std::size_t end,
-                                             double& maxSquared, double& sumSquared) {
+                                             double& maxSquared, double& maxSpeedSquared,
+                                             double& sumSquared) {
     if (a.reference != nullptr) {
-        kickAndDriftVelocities<true>(a, halfTimeStep, timeStep, begin, end, maxSquared, sumSquared);
+        kickAndDriftVelocities<true>(a, halfTimeStep, timeStep, begin, end, maxSquared, maxSpeedSquared,
+                                     sumSquared);
     } else {
-        kickAndDriftVelocities<false>(a, halfTimeStep, timeStep, begin, end, maxSquared, sumSquared);
+        kickAndDriftVelocities<false>(a, halfTimeStep, timeStep, begin, end, maxSquared, maxSpeedSquared,
+                                      sumSquared);
     }
     if (rotation) {
         kickVectors(a.angularVelocity, a.torque, a.inverseInertia, halfTimeStep, begin, end);
@@ -123,13 +132,14 @@ void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rot
 DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double halfTimeStep, double timeStep,
                                             bool rotation, std::size_t begin, std::size_t end,
                                             const Vec3* reference) {
-    double maxSquared = 0.0;
+    DisplacementCheck moved;
     double sumSquared = 0.0;
     if (begin < end) {
         kickAndDriftRange(FlatArrays(particles, reference), halfTimeStep, timeStep, rotation, begin, end,
-                          maxSquared, sumSquared);
+                          moved.maxSquared, moved.maxSpeedSquared, sumSquared);
     }
-    return {maxSquared, reference != nullptr && !(sumSquared < 1e300)};
+    moved.nonFinite = !(sumSquared < 1e300);
+    return moved;
 }
 
 } // namespace janssen

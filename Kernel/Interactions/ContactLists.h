@@ -36,14 +36,17 @@ struct PairList {
     std::size_t size() const { return partner.size(); }
 };
 
-/// How far the particles have moved from a reference (the neighbour list's build positions).
+/// How far the particles moved in a drift: their largest speed and, if the drift was given a
+/// reference (the neighbour list's build positions), their largest displacement from it.
 struct DisplacementCheck {
-    double maxSquared = 0.0; ///< the largest |x - x_reference|^2 [m^2]
-    bool nonFinite = false;  ///< some position is NaN or infinite
+    double maxSquared = 0.0;      ///< the largest |x - x_reference|^2 [m^2], if measured
+    double maxSpeedSquared = 0.0; ///< the largest |v|^2 of the velocities that drifted them [m^2/s^2]
+    bool nonFinite = false;       ///< some velocity or measured position is NaN or infinite
 
-    /// Takes in another range's check: the larger displacement, and non-finite if either is.
+    /// Takes in another range's check: the larger values, and non-finite if either is.
     void include(const DisplacementCheck& other) {
         maxSquared = std::max(maxSquared, other.maxSquared);
+        maxSpeedSquared = std::max(maxSpeedSquared, other.maxSpeedSquared);
         nonFinite = nonFinite || other.nonFinite;
     }
 };

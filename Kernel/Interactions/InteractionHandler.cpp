@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -101,12 +102,20 @@ void InteractionHandler::sortParticlesByCell(ParticleHandler& particles) {
 }
 
 bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const WallHandler& walls) {
-    const Vec3* const positionAtBuild = positionsAtLastBuild(particles.size());
-    if (positionAtBuild == nullptr) {
+    if (positionsAtLastBuild(particles.size()) == nullptr) {
         rebuild(particles, walls);
         return true;
     }
-    // Outside the time loop (which measures the displacements while it drifts), so one thread.
+    return rebuildIfNeeded(particles, walls, measureDisplacementSquared(particles));
+}
+
+double InteractionHandler::measureDisplacementSquared(const ParticleHandler& particles) {
+    // Outside the moves (which measure the displacements while they drift), so one thread.
+    const Vec3* const positionAtBuild = positionsAtLastBuild(particles.size());
+    if (positionAtBuild == nullptr) {
+        return 0.0; // the lists are stale whatever the displacements
+    }
+    ++displacementMeasurements_;
     double maxDisplacementSquared = 0.0;
     for (std::size_t i = 0; i < particles.size(); ++i) {
         const double displacementSquared = (particles.position[i] - positionAtBuild[i]).squaredNorm();
@@ -117,7 +126,17 @@ bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const
         }
         maxDisplacementSquared = std::max(maxDisplacementSquared, displacementSquared);
     }
-    return rebuildIfNeeded(particles, walls, maxDisplacementSquared);
+    return maxDisplacementSquared;
+}
+
+double InteractionHandler::displacementToDecideOn(DisplacementBound& bound, const DisplacementCheck& moved,
+                                                  bool measured, double timeStep) const {
+    if (measured) {
+        bound.reset(moved.maxSquared, driftRounding_);
+        return moved.maxSquared;
+    }
+    bound.grow(moved.maxSpeedSquared, timeStep);
+    return bound.squared();
 }
 
 bool InteractionHandler::listsStale(const ParticleHandler& particles, const WallHandler& walls,
@@ -149,10 +168,12 @@ bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const
 }
 
 void InteractionHandler::rebuild(const ParticleHandler& particles, const WallHandler& walls) {
+    double largestCoordinate = 0.0;
     for (const Vec3& x : particles.position) {
         if (!x.allFinite()) {
             throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
         }
+        largestCoordinate = std::max(largestCoordinate, x.cwiseAbs().maxCoeff());
     }
     const double maxDiameter = 2.0 * particles.maxRadius();
     skin_ = requestedSkin_ > 0.0 ? requestedSkin_ : skinFraction_ * (maxDiameter > 0.0 ? maxDiameter : 1.0);
@@ -175,6 +196,9 @@ void InteractionHandler::rebuild(const ParticleHandler& particles, const WallHan
     }
 
     positionAtBuild_ = particles.position;
+    // x + dt v is rounded to half an ulp of each coordinate, which stays below the largest one
+    // at the build plus the skin until the next build: four epsilons of that are ample.
+    driftRounding_ = 4.0 * std::numeric_limits<double>::epsilon() * (largestCoordinate + skin_);
     wallOffsetAtBuild_.resize(walls.size());
     for (std::size_t w = 0; w < walls.size(); ++w) {
         wallOffsetAtBuild_[w] = walls[w].normal().dot(walls[w].origin());
@@ -315,15 +339,29 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces);
         return;
     }
-    const DisplacementCheck moved = movedAhead_ ? *movedAhead_ : move(0, particles.size());
+    // A move done ahead, by the last step's force loop, bounds the displacements from the speeds;
+    // a move done here measures them.
+    const bool measured = !movedAhead_;
+    const DisplacementCheck moved =
+        measured ? move(0, particles.size(), positionsAtLastBuild(particles.size())) : *movedAhead_;
     movedAhead_.reset();
     if (moved.nonFinite) {
         throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
     }
+    DisplacementBound& bound = scratch_.front().displacementBound;
+    double maxDisplacementSquared = displacementToDecideOn(bound, moved, measured, timeStep);
+    if (measured) {
+        ++displacementMeasurements_;
+    } else if (listsStale(particles, walls, maxDisplacementSquared)) {
+        maxDisplacementSquared = measureDisplacementSquared(particles);
+        bound.reset(maxDisplacementSquared, driftRounding_);
+    }
     if (renumber) {
         sortParticlesByCell(particles);
     }
-    rebuildIfNeeded(particles, walls, moved.maxSquared);
+    if (rebuildIfNeeded(particles, walls, maxDisplacementSquared)) {
+        bound.reset(0.0, driftRounding_);
+    }
     const PairLoopTiming timing = startPairLoop();
     computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces,
                              moveNextStepAhead ? &move : nullptr);
@@ -411,7 +449,7 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
             afterForces(begin, end);
         }
         if (nextStepMove) {
-            movedAhead.include((*nextStepMove)(begin, end));
+            movedAhead.include((*nextStepMove)(begin, end, nullptr));
         }
     }
     sumWallForces(walls);

@@ -7,6 +7,7 @@
 #include "Interactions/ContactBlocks.h"
 #include "Interactions/ContactKernels.h"
 #include "Interactions/ContactLists.h"
+#include "Interactions/DisplacementBound.h"
 #include "Interactions/LinkedCellGrid.h"
 #include "Interactions/PairLoopChooser.h"
 #include "Interactions/ThreadRangeBalancer.h"
@@ -135,8 +136,11 @@ public:
                        const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces = {});
 
     /// What the time loop does to a range [begin, end) of particles before the forces (the first
-    /// half kick and the drift); it returns how far they moved from positionsAtLastBuild().
-    using ParticleRangeMove = std::function<DisplacementCheck(std::size_t begin, std::size_t end)>;
+    /// half kick and the drift); it returns their largest speed and, if `reference` is not null
+    /// (the handler passes positionsAtLastBuild() when it wants them measured), how far they moved
+    /// from it.
+    using ParticleRangeMove =
+        std::function<DisplacementCheck(std::size_t begin, std::size_t end, const Vec3* reference)>;
 
     /// A time step's particle work, in one parallel region when there are several threads (one
     /// region instead of two saves a start and an end of a thread team, about 3 us of a 100 us
@@ -156,6 +160,11 @@ public:
                               bool moveNextStepAhead = false);
     /// True while the particles have been moved ahead for the next step (see moveAndComputeForces).
     bool movedAhead() const { return movedAhead_.has_value(); }
+    /// How many steps measured the displacements against the positions at the last build. Single
+    /// steps and the first of a stretch of moveAndComputeForcesForSteps all do; the stretch's
+    /// later steps bound the displacements from the particles' speeds (DisplacementBound.h) and
+    /// measure only where the bound alone would make the lists stale.
+    std::size_t displacementMeasurements() const { return displacementMeasurements_; }
 
     /// What the time loop does between two steps of moveAndComputeForcesForSteps, on the calling
     /// thread: `finishStep` after a step's forces (the walls' second half kick; their forces are
@@ -250,12 +259,21 @@ private:
     bool stepOnThread(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                       const Vec3& gravity, double timeStep, const bool& renumber,
                       const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
-                      ThreadTeam& threadTeam, unsigned team, unsigned parity);
+                      ThreadTeam& threadTeam, unsigned team, unsigned parity, bool measure);
     /// Sets each wall's force and torque from its block sums (the serial and parallel loops).
     void sumWallForces(WallHandler& walls) const;
     void prepareParallelBuffers(const ParticleHandler& particles, const WallHandler& walls, bool friction);
     bool listsStale(const ParticleHandler& particles, const WallHandler& walls,
                     double maxDisplacementSquared) const;
+    /// The largest squared displacement since the last build to decide with after a move: the
+    /// move's own measurement if it was `measured` (bound restarts from it), else `bound` grown
+    /// by the move's drift. Where the bound would make the lists stale, the caller measures.
+    double displacementToDecideOn(DisplacementBound& bound, const DisplacementCheck& moved, bool measured,
+                                  double timeStep) const;
+    /// The largest squared displacement since the last build, measured against the positions at
+    /// the build (counted in displacementMeasurements). Throws NumericalInstability on a
+    /// non-finite position.
+    double measureDisplacementSquared(const ParticleHandler& particles);
     template <bool Friction>
     void computeForcesOfRange(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                               const Vec3& gravity, double timeStep, unsigned team,
@@ -309,6 +327,10 @@ private:
         /// How far this thread's particles moved, in the job's even and odd steps: a thread may move
         /// for the next step while member 0 still reads this one's (ParallelForces.cpp).
         DisplacementCheck moved[2];
+        /// This thread's copy of the bound on the displacements since the build: every thread
+        /// grows its own from the same values, so all take the same decisions without a write
+        /// that the others would have to wait for.
+        DisplacementBound displacementBound;
         std::exception_ptr failure; ///< what this thread's part of the step threw (none may pass a barrier)
         alignas(64) unsigned char padding[256];
     };
@@ -323,6 +345,13 @@ private:
     PairList pairs_;
     std::vector<WallCandidateList> wallLists_;
     std::vector<Vec3> positionAtBuild_;
+    /// What the rounding of one drift may add to a displacement: a few ulps of the largest
+    /// coordinate at the build (DisplacementBound::reset).
+    double driftRounding_ = 0.0;
+    std::size_t displacementMeasurements_ = 0; ///< see displacementMeasurements()
+    /// The displacement the bounds restart from after a decision that member 0 took alone
+    /// (ParallelForces.cpp): measured, or zero after a rebuild.
+    double decidedDisplacementSquared_ = 0.0;
     /// The species of every particle at the last build, if they all have the same one (a single
     /// grain species, the usual case): the force loops then know each block's law in advance.
     std::optional<SpeciesIndex> commonSpecies_;

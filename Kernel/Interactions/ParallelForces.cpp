@@ -151,9 +151,11 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                     balancer_.recordOtherWork(0, wallClockSeconds() - otherWorkStart);
                     ++forcePass_;
                 }
+                // The call's first move measures the displacements; the later ones bound them.
+                const bool measure = done == 0 && k == 0;
                 if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,
-                                            move, afterForces, threadTeam, team,
-                                            static_cast<unsigned>(k % 2))) {
+                                            move, afterForces, threadTeam, team, static_cast<unsigned>(k % 2),
+                                            measure)) {
                     if (team == 0) {
                         stopped = true;
                     }
@@ -193,7 +195,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                       const bool& renumber, const ParticleRangeMove* move,
                                       const ParticleRangeAction& afterForces, ThreadTeam& threadTeam,
-                                      unsigned team, unsigned parity) {
+                                      unsigned team, unsigned parity, bool measure) {
     // `renumber` is read only after the barrier: member 0 sets it for this step while the others move.
     const auto teams = static_cast<unsigned>(scratch_.size());
     auto anyFailure = [&] {
@@ -205,7 +207,8 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
         // same decision from all the ranges' displacements.
         const std::vector<std::int64_t>& start = balancer_.currentRanges();
         scratch_[team].moved[parity] =
-            (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]));
+            (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]),
+                    measure ? positionsAtLastBuild(particles.size()) : nullptr);
         threadTeam.barrier(team);
         DisplacementCheck all;
         for (unsigned t = 0; t < teams; ++t) {
@@ -214,15 +217,23 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
         if (all.nonFinite || anyFailure()) {
             return false;
         }
-        if (renumber || listsStale(particles, walls, all.maxSquared)) {
+        DisplacementBound& bound = scratch_[team].displacementBound;
+        const double maxDisplacementSquared = displacementToDecideOn(bound, all, measure, timeStep);
+        if (renumber || listsStale(particles, walls, maxDisplacementSquared)) {
             // Every thread has decided before the lists change under the decision.
             threadTeam.barrier(team);
             if (team == 0) {
                 try {
+                    // A bound that would make the lists stale is replaced by the measurement.
+                    double decidedSquared = maxDisplacementSquared;
+                    if (!measure && listsStale(particles, walls, decidedSquared)) {
+                        decidedSquared = measureDisplacementSquared(particles);
+                    }
                     if (renumber) {
                         sortParticlesByCell(particles);
                     }
-                    rebuildIfNeeded(particles, walls, all.maxSquared);
+                    decidedDisplacementSquared_ =
+                        rebuildIfNeeded(particles, walls, decidedSquared) ? 0.0 : decidedSquared;
                     prepareParallelBuffers(particles, walls, Friction);
                 } catch (...) {
                     scratch_[0].failure = std::current_exception();
@@ -232,6 +243,10 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
             if (anyFailure()) {
                 return false;
             }
+            bound.reset(decidedDisplacementSquared_, driftRounding_);
+        }
+        if (measure && team == 0) {
+            ++displacementMeasurements_;
         }
     }
     try {

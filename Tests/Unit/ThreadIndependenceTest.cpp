@@ -322,6 +322,47 @@ TEST(QuietSteps, QuietStretchesGiveTheBitsOfSingleSteps) {
     }
 }
 
+TEST(QuietSteps, StretchesRebuildWhereSingleStepsDoAndMeasureDisplacementsOnlyNearTheSkin) {
+    // Single steps measure every particle's displacement since the list build, against the
+    // positions at the build; the later steps of a quiet stretch bound it from the largest speed
+    // (DisplacementBound.h) and measure only where the bound would make the lists stale. So the
+    // lists must be rebuilt in the same stretches (checked after each), on one thread and on two,
+    // while the pour falls and while it settles, and the settling stretches must measure seldom.
+    Pour single(1), quiet(1), quietTwo(2);
+    const std::uint64_t stretch = 100;
+    std::size_t measuredWhileFalling[3] = {0, 0, 0};
+    for (int k = 0; k < 80 && !HasFailure(); ++k) {
+        for (std::uint64_t step = 0; step < stretch; ++step) {
+            single.timeStep();
+        }
+        quiet.quietTimeSteps(stretch);
+        quietTwo.quietTimeSteps(stretch);
+        EXPECT_EQ(quiet.interactions().rebuildCount(), single.interactions().rebuildCount())
+            << "stretch " << k;
+        EXPECT_EQ(quietTwo.interactions().rebuildCount(), single.interactions().rebuildCount())
+            << "stretch " << k;
+        if (k == 39) {
+            measuredWhileFalling[0] = single.interactions().displacementMeasurements();
+            measuredWhileFalling[1] = quiet.interactions().displacementMeasurements();
+            measuredWhileFalling[2] = quietTwo.interactions().displacementMeasurements();
+        }
+    }
+    expectSameState(single, quiet);
+    expectSameState(single, quietTwo);
+    const std::size_t settling[3] = {
+        single.interactions().displacementMeasurements() - measuredWhileFalling[0],
+        quiet.interactions().displacementMeasurements() - measuredWhileFalling[1],
+        quietTwo.interactions().displacementMeasurements() - measuredWhileFalling[2]};
+    std::printf("[ measured ] rebuilds %zu; displacement measurements in steps 1-4000 / 4001-8000: single "
+                "%zu / %zu, quiet %zu / %zu, quiet on two threads %zu / %zu\n",
+                single.interactions().rebuildCount(), measuredWhileFalling[0], settling[0],
+                measuredWhileFalling[1], settling[1], measuredWhileFalling[2], settling[2]);
+    EXPECT_GT(single.interactions().rebuildCount(), 5u);
+    EXPECT_EQ(settling[0], 40 * stretch) << "a single step measures every time";
+    EXPECT_LT(settling[1], settling[0] / 4);
+    EXPECT_LT(settling[2], settling[0] / 4);
+}
+
 TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
     // The contract of moveAndComputeForces(..., moveNextStepAhead): the force loop applies the
     // move to ranges that cover every particle once, each after its kick; the next call then
@@ -332,7 +373,7 @@ TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
     const std::size_t n = pour.particles().size();
     std::vector<int> moves(n, 0), kicks(n, 0);
     bool aheadAfterKick = true; // each particle's move for the next step comes after its kick
-    auto move = [&](std::size_t begin, std::size_t end) {
+    auto move = [&](std::size_t begin, std::size_t end, const Vec3*) {
         for (std::size_t i = begin; i < end; ++i) {
             if (moves[i] == 1) {
                 aheadAfterKick = aheadAfterKick && kicks[i] == 1;
