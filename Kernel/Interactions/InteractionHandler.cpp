@@ -320,6 +320,7 @@ void InteractionHandler::computeForcesOnThreads(ParticleHandler& particles, Wall
                                                 double timeStep, bool renumber, const ParticleRangeMove* move,
                                                 const ParticleRangeAction& afterForces, std::uint64_t steps,
                                                 const StepBoundary* boundary) {
+    gravitySetAhead_ = false; // the parallel loops set m g themselves
     if (species.anyFriction()) {
         computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, renumber, move,
                                       afterForces, steps, boundary);
@@ -416,7 +417,9 @@ void InteractionHandler::setForceChunk(std::uint32_t particles) {
 // and once for the kick (Performance.md, "One pass over a wide bed"). In quiet steps the next
 // step's first half kick and drift (nextStepMove) follow the kick, chunk by chunk: no later row
 // reads the chunk's particles, and the skin check needs all of them only before the next step's
-// forces (Performance.md, "The next step's drift in this step's loop").
+// forces (Performance.md, "The next step's drift in this step's loop"). The chunk's forces are
+// then used up, so they are set to the next step's m g while they are in the cache, and the next
+// loop sets none ahead of its rows (Performance.md, sixth session).
 template <bool Friction>
 void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallHandler& walls,
                                                const SpeciesHandler& species, const Vec3& gravity,
@@ -429,7 +432,9 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
         sums.resize(n);
     }
     const std::uint64_t reach = pairs_.longestReach;
-    std::uint32_t withGravity = 0;
+    // Moved ahead, the last loop also set every particle's m g for this one.
+    std::uint32_t withGravity = gravitySetAhead_ ? n : 0;
+    gravitySetAhead_ = false;
     for (std::uint32_t begin = 0; begin < n; begin += forceChunk_) {
         const std::uint32_t end = std::min(n, begin + forceChunk_);
         const auto reached = static_cast<std::uint32_t>(std::min<std::uint64_t>(n, end + reach));
@@ -450,11 +455,17 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
         }
         if (nextStepMove) {
             movedAhead.include((*nextStepMove)(begin, end, nullptr));
+            // The force and torque were last read by that kick: start the next step's sums.
+            for (std::uint32_t p = begin; p < end; ++p) {
+                particles.force[p] = particles.mass[p] * gravity;
+                particles.torque[p].setZero();
+            }
         }
     }
     sumWallForces(walls);
     if (nextStepMove) {
         movedAhead_ = movedAhead;
+        gravitySetAhead_ = true;
     }
 }
 

@@ -152,8 +152,9 @@ public:
     /// `moveNextStepAhead` (one thread only; ignored on several): the force loop also applies
     /// `move` to each chunk right after `afterForces`, while the chunk is in the cache, as the
     /// next step's first half kick and drift; the next call then skips its move. The particles
-    /// are then between steps (positions of the next step, half-step velocities) until that call,
-    /// so nothing may read or change them in between (DPMBase::quietTimeSteps).
+    /// are then between steps (positions of the next step, half-step velocities, and forces and
+    /// torques already reset to m g and zero for it) until that call, so nothing may read or
+    /// change them in between (DPMBase::quietTimeSteps).
     void moveAndComputeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                               const Vec3& gravity, double timeStep, bool renumber,
                               const ParticleRangeMove& move, const ParticleRangeAction& afterForces,
@@ -360,6 +361,9 @@ private:
     std::vector<StoredSpring> pendingWallSprings_;
     /// How far the particles moved in the next step's move, done ahead by the last force loop.
     std::optional<DisplacementCheck> movedAhead_;
+    /// The last force loop, moving ahead, also set every particle's force to m g and its torque to
+    /// zero for the next step (computeForcesInChunks).
+    bool gravitySetAhead_ = false;
 };
 
 template <class Visitor>
