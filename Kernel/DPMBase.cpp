@@ -231,7 +231,8 @@ void DPMBase::quietTimeSteps(std::uint64_t count) {
         const std::uint64_t steps = std::min(count, untilCheck);
         const bool renumber = startStep();
         interactions_.moveAndComputeForcesForSteps(steps, particles_, walls_, species_, gravity_, timeStep_,
-                                                   renumber, particleMove(), particleKick(), boundary);
+                                                   renumber, particleMove(), particleKick(),
+                                                   particleKickAndMoveAhead(), boundary);
         finishStep();
         count -= steps;
         checkStabilityIfDue();
@@ -273,6 +274,13 @@ InteractionHandler::ParticleRangeMove DPMBase::particleMove() {
     return [this](std::size_t begin, std::size_t end, const Vec3* reference) {
         return kickAndDriftParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_, begin, end,
                                          reference);
+    };
+}
+
+InteractionHandler::ParticleRangeMove DPMBase::particleKickAndMoveAhead() {
+    return [this](std::size_t begin, std::size_t end, const Vec3*) {
+        return kickAndStartNextStepParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_, gravity_,
+                                                 begin, end);
     };
 }
 

@@ -227,6 +227,8 @@ private:
     /// The time loop's first half kick and drift of a range of particles, and its second half kick.
     InteractionHandler::ParticleRangeMove particleMove();
     InteractionHandler::ParticleRangeAction particleKick();
+    /// The second half kick and the next step's move and m g (kickAndStartNextStepParticleRange).
+    InteractionHandler::ParticleRangeMove particleKickAndMoveAhead();
     void checkStabilityIfDue();
     void checkStability();
 

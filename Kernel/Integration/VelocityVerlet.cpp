@@ -26,7 +26,7 @@ struct FlatArrays {
     double* velocity;
     double* angularVelocity;
     double* position;
-    const double* force;
+    double* force;
     const double* torque;
     const double* inverseMass;
     const double* inverseInertia;
@@ -95,6 +95,71 @@ kickAndDriftVelocities(const FlatArrays& a, double halfTimeStep, double timeStep
     sumSquared += sum;
 }
 
+/// kickVectors twice: this step's second half kick, then the next step's first (the same
+/// operations, so the same bits as two passes).
+[[gnu::always_inline]] inline void kickVectorsTwice(double* __restrict vector, const double* __restrict rate,
+                                                    const double* __restrict inverseInertia,
+                                                    double halfTimeStep, std::size_t begin, std::size_t end) {
+#pragma omp simd
+    for (std::size_t i = begin; i < end; ++i) {
+        const double scale = halfTimeStep * inverseInertia[i];
+        for (std::size_t d = 0; d < 3; ++d) {
+            const double once = vector[3 * i + d] + scale * rate[3 * i + d];
+            vector[3 * i + d] = once + scale * rate[3 * i + d];
+        }
+    }
+}
+
+/// The velocities' two half kicks and the drift (as kickVectorsTwice and kickAndDriftVelocities
+/// without a reference), then the next step's forces set to m g; returns the drift's largest
+/// squared speed and the sum of the squared speeds.
+[[gnu::always_inline]] inline void
+kickTwiceAndDriftVelocities(const FlatArrays& a, const double* __restrict mass, const Vec3& gravity,
+                            double halfTimeStep, double timeStep, std::size_t begin, std::size_t end,
+                            double& maxSpeedSquared, double& sumSquared) {
+    double* __restrict const velocity = a.velocity;
+    double* __restrict const position = a.position;
+    double* __restrict const force = a.force;
+    const double* __restrict const inverseMass = a.inverseMass;
+    const double gx = gravity.x();
+    const double gy = gravity.y();
+    const double gz = gravity.z();
+    double fastest = 0.0;
+    double sum = 0.0;
+#pragma omp simd reduction(max : fastest) reduction(+ : sum)
+    for (std::size_t i = begin; i < end; ++i) {
+        const double scale = halfTimeStep * inverseMass[i];
+        const double vx = (velocity[3 * i] + scale * force[3 * i]) + scale * force[3 * i];
+        const double vy = (velocity[3 * i + 1] + scale * force[3 * i + 1]) + scale * force[3 * i + 1];
+        const double vz = (velocity[3 * i + 2] + scale * force[3 * i + 2]) + scale * force[3 * i + 2];
+        velocity[3 * i] = vx;
+        velocity[3 * i + 1] = vy;
+        velocity[3 * i + 2] = vz;
+        const double speedSquared = vx * vx + vy * vy + vz * vz;
+        fastest = std::max(fastest, speedSquared);
+        sum += speedSquared;
+        position[3 * i] += timeStep * vx;
+        position[3 * i + 1] += timeStep * vy;
+        position[3 * i + 2] += timeStep * vz;
+        force[3 * i] = mass[i] * gx;
+        force[3 * i + 1] = mass[i] * gy;
+        force[3 * i + 2] = mass[i] * gz;
+    }
+    maxSpeedSquared = std::max(maxSpeedSquared, fastest);
+    sumSquared += sum;
+}
+
+JANSSEN_VECTOR_CLONES void kickTwiceAndDriftRange(const FlatArrays& a, const double* mass,
+                                                  const Vec3& gravity, double halfTimeStep, double timeStep,
+                                                  bool rotation, std::size_t begin, std::size_t end,
+                                                  double& maxSpeedSquared, double& sumSquared) {
+    kickTwiceAndDriftVelocities(a, mass, gravity, halfTimeStep, timeStep, begin, end, maxSpeedSquared,
+                                sumSquared);
+    if (rotation) {
+        kickVectorsTwice(a.angularVelocity, a.torque, a.inverseInertia, halfTimeStep, begin, end);
+    }
+}
+
 JANSSEN_VECTOR_CLONES void kickRange(const FlatArrays& a, double halfTimeStep, bool rotation,
                                      std::size_t begin, std::size_t end) {
     kickVectors(a.velocity, a.force, a.inverseMass, halfTimeStep, begin, end);
@@ -120,6 +185,21 @@ JANSSEN_VECTOR_CLONES void kickAndDriftRange(const FlatArrays& a, double halfTim
 }
 
 } // namespace
+
+DisplacementCheck kickAndStartNextStepParticleRange(ParticleHandler& particles, double halfTimeStep,
+                                                    double timeStep, bool rotation, const Vec3& gravity,
+                                                    std::size_t begin, std::size_t end) {
+    DisplacementCheck moved;
+    double sumSquared = 0.0;
+    if (begin < end) {
+        kickTwiceAndDriftRange(FlatArrays(particles), particles.mass.data(), gravity, halfTimeStep, timeStep,
+                               rotation, begin, end, moved.maxSpeedSquared, sumSquared);
+        std::fill(particles.torque.begin() + static_cast<std::ptrdiff_t>(begin),
+                  particles.torque.begin() + static_cast<std::ptrdiff_t>(end), Vec3::Zero());
+    }
+    moved.nonFinite = !(sumSquared < 1e300);
+    return moved;
+}
 
 void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rotation, std::size_t begin,
                        std::size_t end) {

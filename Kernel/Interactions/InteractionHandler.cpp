@@ -307,11 +307,13 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
 void InteractionHandler::computeForcesOnOneThread(ParticleHandler& particles, WallHandler& walls,
                                                   const SpeciesHandler& species, const Vec3& gravity,
                                                   double timeStep, const ParticleRangeAction& afterForces,
-                                                  const ParticleRangeMove* nextStepMove) {
+                                                  const ParticleRangeMove* kickAndMoveAhead) {
     if (species.anyFriction()) {
-        computeForcesInChunks<true>(particles, walls, species, gravity, timeStep, afterForces, nextStepMove);
+        computeForcesInChunks<true>(particles, walls, species, gravity, timeStep, afterForces,
+                                    kickAndMoveAhead);
     } else {
-        computeForcesInChunks<false>(particles, walls, species, gravity, timeStep, afterForces, nextStepMove);
+        computeForcesInChunks<false>(particles, walls, species, gravity, timeStep, afterForces,
+                                     kickAndMoveAhead);
     }
 }
 
@@ -334,7 +336,7 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
                                               const SpeciesHandler& species, const Vec3& gravity,
                                               double timeStep, bool renumber, const ParticleRangeMove& move,
                                               const ParticleRangeAction& afterForces,
-                                              bool moveNextStepAhead) {
+                                              const ParticleRangeMove* kickAndMoveAhead) {
     if (threads_ > 1) {
         // The step's move and rebuild run in the same job as the forces.
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces);
@@ -364,8 +366,7 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
         bound.reset(0.0, driftRounding_);
     }
     const PairLoopTiming timing = startPairLoop();
-    computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces,
-                             moveNextStepAhead ? &move : nullptr);
+    computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces, kickAndMoveAhead);
     finishPairLoop(timing);
 }
 
@@ -374,6 +375,7 @@ void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, Parti
                                                       const Vec3& gravity, double timeStep, bool renumber,
                                                       const ParticleRangeMove& move,
                                                       const ParticleRangeAction& afterForces,
+                                                      const ParticleRangeMove& kickAndMoveAhead,
                                                       const StepBoundary& boundary) {
     if (steps == 0) {
         return;
@@ -389,7 +391,7 @@ void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, Parti
             renumber = boundary.startStep();
         }
         moveAndComputeForces(particles, walls, species, gravity, timeStep, renumber, move, afterForces,
-                             k + 1 < steps);
+                             k + 1 < steps ? &kickAndMoveAhead : nullptr);
     }
 }
 
@@ -414,17 +416,17 @@ void InteractionHandler::setForceChunk(std::uint32_t particles) {
 // done its forces are final, since a row adds only to its own particle and to higher-numbered
 // partners. Gravity is set just ahead of the rows, up to the list's longest reach beyond the
 // chunk. A wide bed no longer streams its particles from memory once for the pairs, once per wall
-// and once for the kick (Performance.md, "One pass over a wide bed"). In quiet steps the next
-// step's first half kick and drift (nextStepMove) follow the kick, chunk by chunk: no later row
-// reads the chunk's particles, and the skin check needs all of them only before the next step's
-// forces (Performance.md, "The next step's drift in this step's loop"). The chunk's forces are
-// then used up, so they are set to the next step's m g while they are in the cache, and the next
-// loop sets none ahead of its rows (Performance.md, sixth session).
+// and once for the kick (Performance.md, "One pass over a wide bed"). In quiet steps the kick is
+// kickAndMoveAhead, which also does the next step's first half kick and drift and sets its m g,
+// chunk by chunk: no later row reads the chunk's particles, the skin check needs all of them
+// only before the next step's forces (Performance.md, "The next step's drift in this step's
+// loop"), and the chunk's forces are used up by then; the next loop sets no m g ahead of its
+// rows (Performance.md, sixth session).
 template <bool Friction>
 void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallHandler& walls,
                                                const SpeciesHandler& species, const Vec3& gravity,
                                                double timeStep, const ParticleRangeAction& afterForces,
-                                               const ParticleRangeMove* nextStepMove) {
+                                               const ParticleRangeMove* kickAndMoveAhead) {
     const auto n = static_cast<std::uint32_t>(particles.size());
     DisplacementCheck movedAhead;
     wallSums_.resize(walls.size());
@@ -450,20 +452,14 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
         }
         computeWallForcesOfRange<Friction>(particles, walls, species, timeStep, begin, end,
                                            scratch_.front().walls);
-        if (afterForces) {
+        if (kickAndMoveAhead) {
+            movedAhead.include((*kickAndMoveAhead)(begin, end, nullptr));
+        } else if (afterForces) {
             afterForces(begin, end);
-        }
-        if (nextStepMove) {
-            movedAhead.include((*nextStepMove)(begin, end, nullptr));
-            // The force and torque were last read by that kick: start the next step's sums.
-            for (std::uint32_t p = begin; p < end; ++p) {
-                particles.force[p] = particles.mass[p] * gravity;
-                particles.torque[p].setZero();
-            }
         }
     }
     sumWallForces(walls);
-    if (nextStepMove) {
+    if (kickAndMoveAhead) {
         movedAhead_ = movedAhead;
         gravitySetAhead_ = true;
     }

@@ -149,16 +149,17 @@ public:
     /// on one thread; then computeForces' work with `afterForces`. The walls must have moved
     /// already. Throws NumericalInstability, computing no forces, if a position is not finite.
     ///
-    /// `moveNextStepAhead` (one thread only; ignored on several): the force loop also applies
-    /// `move` to each chunk right after `afterForces`, while the chunk is in the cache, as the
-    /// next step's first half kick and drift; the next call then skips its move. The particles
-    /// are then between steps (positions of the next step, half-step velocities, and forces and
-    /// torques already reset to m g and zero for it) until that call, so nothing may read or
+    /// `kickAndMoveAhead` (one thread only; ignored on several): if given, the force loop applies
+    /// it to each chunk instead of `afterForces`, while the chunk is in the cache: this step's
+    /// second half kick, the next step's first half kick and drift, and the next step's force
+    /// and torque set to m g and zero (kickAndStartNextStepParticleRange); the next call then
+    /// skips its move and its m g. The particles are then between steps (positions of the next
+    /// step, half-step velocities, forces already reset) until that call, so nothing may read or
     /// change them in between (DPMBase::quietTimeSteps).
     void moveAndComputeForces(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                               const Vec3& gravity, double timeStep, bool renumber,
                               const ParticleRangeMove& move, const ParticleRangeAction& afterForces,
-                              bool moveNextStepAhead = false);
+                              const ParticleRangeMove* kickAndMoveAhead = nullptr);
     /// True while the particles have been moved ahead for the next step (see moveAndComputeForces).
     bool movedAhead() const { return movedAhead_.has_value(); }
     /// How many steps measured the displacements against the positions at the last build. Single
@@ -187,7 +188,9 @@ public:
     void moveAndComputeForcesForSteps(std::uint64_t steps, ParticleHandler& particles, WallHandler& walls,
                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                       bool renumber, const ParticleRangeMove& move,
-                                      const ParticleRangeAction& afterForces, const StepBoundary& boundary);
+                                      const ParticleRangeAction& afterForces,
+                                      const ParticleRangeMove& kickAndMoveAhead,
+                                      const StepBoundary& boundary);
 
     /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
@@ -222,11 +225,11 @@ private:
     template <bool Friction>
     void computeForcesInChunks(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                                const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces,
-                               const ParticleRangeMove* nextStepMove);
+                               const ParticleRangeMove* kickAndMoveAhead);
     void computeForcesOnOneThread(ParticleHandler& particles, WallHandler& walls,
                                   const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                   const ParticleRangeAction& afterForces,
-                                  const ParticleRangeMove* nextStepMove);
+                                  const ParticleRangeMove* kickAndMoveAhead);
     template <bool Friction>
     void computePairForcesOfRows(ParticleHandler& particles, const SpeciesHandler& species, double timeStep,
                                  std::uint32_t begin, std::uint32_t end);

@@ -364,20 +364,16 @@ TEST(QuietSteps, StretchesRebuildWhereSingleStepsDoAndMeasureDisplacementsOnlyNe
 }
 
 TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
-    // The contract of moveAndComputeForces(..., moveNextStepAhead): the force loop applies the
-    // move to ranges that cover every particle once, each after its kick; the next call then
-    // skips its own move and uses the displacement measured ahead.
+    // The contract of moveAndComputeForces(..., kickAndMoveAhead): the force loop applies
+    // kickAndMoveAhead, in place of the kick, to ranges that cover every particle once; the next
+    // call then skips its own move and uses the displacement measured ahead.
     Pour pour(1);
     pour.interactions().setForceChunk(64);
     pour.initialize();
     const std::size_t n = pour.particles().size();
-    std::vector<int> moves(n, 0), kicks(n, 0);
-    bool aheadAfterKick = true; // each particle's move for the next step comes after its kick
+    std::vector<int> moves(n, 0), kicks(n, 0), kicksAndMoves(n, 0);
     auto move = [&](std::size_t begin, std::size_t end, const Vec3*) {
         for (std::size_t i = begin; i < end; ++i) {
-            if (moves[i] == 1) {
-                aheadAfterKick = aheadAfterKick && kicks[i] == 1;
-            }
             ++moves[i];
         }
         return DisplacementCheck{};
@@ -387,18 +383,28 @@ TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
             ++kicks[i];
         }
     };
+    const InteractionHandler::ParticleRangeMove kickAndMove = [&](std::size_t begin, std::size_t end,
+                                                                  const Vec3*) {
+        for (std::size_t i = begin; i < end; ++i) {
+            ++kicksAndMoves[i];
+        }
+        return DisplacementCheck{};
+    };
     InteractionHandler& handler = pour.interactions();
     const Vec3 gravity = pour.gravity();
     handler.moveAndComputeForces(pour.particles(), pour.walls(), pour.species(), gravity, 1e-5, false, move,
-                                 kick, true);
+                                 kick, &kickAndMove);
     EXPECT_TRUE(handler.movedAhead());
-    EXPECT_EQ(std::count(moves.begin(), moves.end(), 2), static_cast<std::ptrdiff_t>(n))
-        << "the call's own move, then the next step's in the force loop";
+    const auto all = [&](const std::vector<int>& counts, int value) {
+        return std::count(counts.begin(), counts.end(), value) == static_cast<std::ptrdiff_t>(n);
+    };
+    EXPECT_TRUE(all(moves, 1)) << "the call's own move";
+    EXPECT_TRUE(all(kicksAndMoves, 1)) << "the kick and the next step's move in the force loop";
+    EXPECT_TRUE(all(kicks, 0)) << "no separate kick";
     handler.moveAndComputeForces(pour.particles(), pour.walls(), pour.species(), gravity, 1e-5, false, move,
-                                 kick, false);
+                                 kick);
     EXPECT_FALSE(handler.movedAhead());
-    EXPECT_EQ(std::count(moves.begin(), moves.end(), 2), static_cast<std::ptrdiff_t>(n))
-        << "the second call's move was done ahead";
-    EXPECT_EQ(std::count(kicks.begin(), kicks.end(), 2), static_cast<std::ptrdiff_t>(n));
-    EXPECT_TRUE(aheadAfterKick);
+    EXPECT_TRUE(all(moves, 1)) << "the second call's move was done ahead";
+    EXPECT_TRUE(all(kicks, 1));
+    EXPECT_TRUE(all(kicksAndMoves, 1));
 }
