@@ -19,8 +19,8 @@ void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rot
                        std::size_t end);
 
 /// The first half kick (kickParticleRange) and the drift x += dt v for the particles [begin, end),
-/// in one loop on the calling thread. Returns the largest speed of the drift and, if `reference`
-/// is not null, the largest displacement from it (for the neighbour list's skin;
+/// in one loop on the calling thread. Returns, if `reference` is not null, the largest
+/// displacement from it, else the largest speed of the drift (for the neighbour list's skin;
 /// DisplacementCheck is in Interactions/ContactLists.h).
 DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double halfTimeStep, double timeStep,
                                             bool rotation, std::size_t begin, std::size_t end,

@@ -36,11 +36,11 @@ struct PairList {
     std::size_t size() const { return partner.size(); }
 };
 
-/// How far the particles moved in a drift: their largest speed and, if the drift was given a
-/// reference (the neighbour list's build positions), their largest displacement from it.
+/// How far the particles moved in a drift: if the drift was given a reference (the neighbour
+/// list's build positions), their largest displacement from it, else their largest speed.
 struct DisplacementCheck {
     double maxSquared = 0.0;      ///< the largest |x - x_reference|^2 [m^2], if measured
-    double maxSpeedSquared = 0.0; ///< the largest |v|^2 of the velocities that drifted them [m^2/s^2]
+    double maxSpeedSquared = 0.0; ///< the largest |v|^2 of the drift [m^2/s^2], if not measured
     bool nonFinite = false;       ///< some velocity or measured position is NaN or infinite
 
     /// Takes in another range's check: the larger values, and non-finite if either is.

@@ -136,9 +136,9 @@ public:
                        const Vec3& gravity, double timeStep, const ParticleRangeAction& afterForces = {});
 
     /// What the time loop does to a range [begin, end) of particles before the forces (the first
-    /// half kick and the drift); it returns their largest speed and, if `reference` is not null
-    /// (the handler passes positionsAtLastBuild() when it wants them measured), how far they moved
-    /// from it.
+    /// half kick and the drift); it returns how far they moved from `reference` if that is not
+    /// null (the handler passes positionsAtLastBuild() when it wants them measured), else their
+    /// largest speed.
     using ParticleRangeMove =
         std::function<DisplacementCheck(std::size_t begin, std::size_t end, const Vec3* reference)>;
 
