@@ -50,8 +50,8 @@ struct FlatArrays {
 /// The half kick of the velocities, the drift, and either (if MeasureDisplacement) the largest
 /// squared displacement from the reference or else the largest squared speed of the drift (what
 /// bounds the displacement then), with the sum of the squares (a NaN or infinity anywhere makes
-/// the sum non-finite; the maximum alone would drop a NaN). Measuring, the loop is the one it was
-/// before the speeds were added: with both it ran 5 % slower in single steps (sixth session).
+/// the sum non-finite; the maximum alone would drop a NaN). Each caller gets only what it uses:
+/// a measured step restarts the bound from the displacements, a bounded one grows it by the speed.
 template <bool MeasureDisplacement>
 [[gnu::always_inline]] inline void
 kickAndDriftVelocities(const FlatArrays& a, double halfTimeStep, double timeStep, std::size_t begin,
