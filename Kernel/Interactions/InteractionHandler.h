@@ -324,8 +324,10 @@ private:
     // Each thread's scratch blocks of the force loops (ContactBlocks.h), on the heap (about 40 KiB),
     // so that the handler stays copyable. The padding keeps one thread's blocks off the cache lines
     // of the next one's, including lines the hardware prefetches in pairs (Performance.md, "Two
-    // threads", for what was measured).
-    struct ForceScratch {
+    // threads", for what was measured). Each starts a page: where the blocks fell within their
+    // pages, which any other allocation's size could move, changed the single-step figure by
+    // 3-5 % (Performance.md, sixth session).
+    struct alignas(4096) ForceScratch {
         PairContactBlock pairs;
         WallContactBlock walls;
         /// How far this thread's particles moved, in the job's even and odd steps: a thread may move
