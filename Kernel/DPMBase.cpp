@@ -223,7 +223,8 @@ void DPMBase::quietTimeSteps(std::uint64_t count) {
         initialize();
     }
     flushSubnormalsToZero();
-    const InteractionHandler::StepBoundary boundary{[this] { finishStep(); }, [this] { return startStep(); }};
+    const InteractionHandler::StepBoundary boundary{[this] { finishStep(); }, [this] { return startStep(); },
+                                                    [this] { return nextStepStill(); }};
     while (count > 0) {
         // A stretch ends at a stability check, which reads whole-step velocities and overlaps.
         const std::uint64_t untilCheck =
@@ -261,6 +262,16 @@ bool DPMBase::startStep() {
     time_ += timeStep_;
     ++step_;
     return sortInterval_ > 0 && step_ % sortInterval_ == 0;
+}
+
+bool DPMBase::nextStepStill() const {
+    const bool renumbers = sortInterval_ > 0 && (step_ + 1) % sortInterval_ == 0;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        if (walls_[w].movesWithTime()) {
+            return false;
+        }
+    }
+    return !renumbers;
 }
 
 void DPMBase::finishStep() {

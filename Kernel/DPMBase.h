@@ -224,6 +224,8 @@ private:
     bool startStep();
     /// A step's end after the forces: the walls' second half kick.
     void finishStep();
+    /// True if the next startStep will move no wall and renumber nothing (paired quiet steps).
+    bool nextStepStill() const;
     /// The time loop's first half kick and drift of a range of particles, and its second half kick.
     InteractionHandler::ParticleRangeMove particleMove();
     InteractionHandler::ParticleRangeAction particleKick();

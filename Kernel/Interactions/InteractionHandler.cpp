@@ -278,10 +278,12 @@ InteractionHandler::PairLoopTiming InteractionHandler::startPairLoop() {
     return {now, rebuildCount_};
 }
 
-void InteractionHandler::finishPairLoop(const PairLoopTiming& timing) {
+void InteractionHandler::finishPairLoop(const PairLoopTiming& timing, unsigned steps) {
     const double now =
         std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    pairLoop_.record(now - timing.start, rebuildCount_ != timing.rebuilds);
+    for (unsigned k = 0; k < steps; ++k) {
+        pairLoop_.record((now - timing.start) / steps, rebuildCount_ != timing.rebuilds);
+    }
 }
 
 void InteractionHandler::sumWallForces(WallHandler& walls) const {
@@ -342,6 +344,15 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces);
         return;
     }
+    moveAndUpdateLists(particles, walls, timeStep, renumber, move);
+    const PairLoopTiming timing = startPairLoop();
+    computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces, kickAndMoveAhead);
+    finishPairLoop(timing);
+}
+
+DisplacementCheck InteractionHandler::moveAndUpdateLists(ParticleHandler& particles, const WallHandler& walls,
+                                                         double timeStep, bool renumber,
+                                                         const ParticleRangeMove& move) {
     // A move done ahead, by the last step's force loop, bounds the displacements from the speeds;
     // a move done here measures them.
     const bool measured = !movedAhead_;
@@ -365,9 +376,7 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
     if (rebuildIfNeeded(particles, walls, maxDisplacementSquared)) {
         bound.reset(0.0, driftRounding_);
     }
-    const PairLoopTiming timing = startPairLoop();
-    computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces, kickAndMoveAhead);
-    finishPairLoop(timing);
+    return moved;
 }
 
 void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, ParticleHandler& particles,
@@ -390,9 +399,42 @@ void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, Parti
             boundary.finishStep();
             renumber = boundary.startStep();
         }
-        moveAndComputeForces(particles, walls, species, gravity, timeStep, renumber, move, afterForces,
-                             k + 1 < steps ? &kickAndMoveAhead : nullptr);
+        // Paired steps (PairedSteps.cpp): steps k and k + 1 in one pass. Both must end moved
+        // ahead, the next step must leave walls and numbering alone, and both must run one loop.
+        const bool mayPair = pairedSteps_ && k + 2 < steps && movedAhead_ && gravitySetAhead_ &&
+                             boundary.nextStepStill && boundary.nextStepStill() && pairLoop_.sameLoopFor(2);
+        if (!mayPair) {
+            moveAndComputeForces(particles, walls, species, gravity, timeStep, renumber, move, afterForces,
+                                 k + 1 < steps ? &kickAndMoveAhead : nullptr);
+            continue;
+        }
+        const DisplacementCheck moved = moveAndUpdateLists(particles, walls, timeStep, renumber, move);
+        const PairLoopTiming timing = startPairLoop();
+        if (listsHoldForNextStep(particles, walls, moved, timeStep)) {
+            computePairedSteps(particles, walls, species, timeStep, kickAndMoveAhead);
+            finishPairLoop(timing, 2);
+            boundary.finishStep();
+            boundary.startStep(); // renumbers nothing, as nextStepStill said
+            ++k;
+        } else {
+            computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces,
+                                     &kickAndMoveAhead);
+            finishPairLoop(timing);
+        }
     }
+}
+
+void InteractionHandler::setPairedStepsMargin(double speedFactor, double skinFraction) {
+    if (!(speedFactor >= 1.0) || !std::isfinite(speedFactor)) {
+        throw std::invalid_argument("paired steps: speed factor must be >= 1 and finite, got " +
+                                    std::to_string(speedFactor));
+    }
+    if (!(skinFraction >= 0.0 && skinFraction < 0.5)) {
+        throw std::invalid_argument("paired steps: skin fraction must be in [0, 0.5), got " +
+                                    std::to_string(skinFraction));
+    }
+    pairedSpeedFactor_ = speedFactor;
+    pairedSkinFraction_ = skinFraction;
 }
 
 static_assert(InteractionHandler::defaultForceChunk % wallSumBlock == 0,
@@ -444,14 +486,7 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
             particles.force[withGravity] = particles.mass[withGravity] * gravity;
             particles.torque[withGravity].setZero();
         }
-        if (activePairLoop_ == PairLoop::branchFree) {
-            computePairForcesBranchFree<Friction>(particles, species, timeStep, begin, end,
-                                                  scratch_.front().pairs);
-        } else {
-            computePairForcesOfRows<Friction>(particles, species, timeStep, begin, end);
-        }
-        computeWallForcesOfRange<Friction>(particles, walls, species, timeStep, begin, end,
-                                           scratch_.front().walls);
+        computeChunkForces<Friction>(particles, walls, species, timeStep, begin, end);
         if (kickAndMoveAhead) {
             movedAhead.include((*kickAndMoveAhead)(begin, end, nullptr));
         } else if (afterForces) {
@@ -463,6 +498,20 @@ void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallH
         movedAhead_ = movedAhead;
         gravitySetAhead_ = true;
     }
+}
+
+template <bool Friction>
+void InteractionHandler::computeChunkForces(ParticleHandler& particles, const WallHandler& walls,
+                                            const SpeciesHandler& species, double timeStep,
+                                            std::uint32_t begin, std::uint32_t end) {
+    if (activePairLoop_ == PairLoop::branchFree) {
+        computePairForcesBranchFree<Friction>(particles, species, timeStep, begin, end,
+                                              scratch_.front().pairs);
+    } else {
+        computePairForcesOfRows<Friction>(particles, species, timeStep, begin, end);
+    }
+    computeWallForcesOfRange<Friction>(particles, walls, species, timeStep, begin, end,
+                                       scratch_.front().walls);
 }
 
 // The pairs of the rows [begin, end) with a branch per touch test: the touching pairs are collected
@@ -729,5 +778,13 @@ void InteractionHandler::restoreSprings(std::vector<StoredSpring> pairs, std::ve
     wallLists_.clear();
     valid_ = false;
 }
+
+// The paired steps (PairedSteps.cpp) use it too.
+template void InteractionHandler::computeChunkForces<true>(ParticleHandler&, const WallHandler&,
+                                                           const SpeciesHandler&, double, std::uint32_t,
+                                                           std::uint32_t);
+template void InteractionHandler::computeChunkForces<false>(ParticleHandler&, const WallHandler&,
+                                                            const SpeciesHandler&, double, std::uint32_t,
+                                                            std::uint32_t);
 
 } // namespace janssen

@@ -175,6 +175,9 @@ public:
     struct StepBoundary {
         std::function<void()> finishStep; ///< the end of a step, after its forces
         std::function<bool()> startStep;  ///< the start of the next one; true: it renumbers
+        /// True if the next startStep will neither move a wall nor renumber: that step may then
+        /// begin before this one's boundary (paired steps, below). Empty: never.
+        std::function<bool()> nextStepStill;
     };
 
     /// `steps` time steps of moveAndComputeForces, the first started by the caller (`renumber`
@@ -185,12 +188,33 @@ public:
     /// meet at the barrier after the move, instead of ending one job and starting the next.
     /// Same bits as single calls. Throws NumericalInstability as moveAndComputeForces does, the
     /// steps before the failing one done.
+    ///
+    /// Paired steps (one thread; PairedSteps.cpp): where `boundary.nextStepStill` allows and the
+    /// particles are quiet enough that the lists will certainly still hold for the next step, two
+    /// steps share one pass over the particles, the second trailing the first by the lists'
+    /// reach, so a wide bed streams its data from main memory once per two steps. The bits are
+    /// those of single steps. Should the lists nevertheless turn out stale for the second step
+    /// (a particle's speed grew more than the margin allows within one step), the call throws
+    /// NumericalInstability: that step's contacts could not be trusted.
     void moveAndComputeForcesForSteps(std::uint64_t steps, ParticleHandler& particles, WallHandler& walls,
                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                       bool renumber, const ParticleRangeMove& move,
                                       const ParticleRangeAction& afterForces,
                                       const ParticleRangeMove& kickAndMoveAhead,
                                       const StepBoundary& boundary);
+
+    /// Switches paired steps (see moveAndComputeForcesForSteps) on (the default) or off.
+    void setPairedSteps(bool on) { pairedSteps_ = on; }
+    /// True if paired steps are on.
+    bool pairedSteps() const { return pairedSteps_; }
+    /// How many pairs of steps shared a pass so far (for tests and benchmarks).
+    std::size_t pairedStepCount() const { return pairedStepCount_; }
+    /// The margin by which the lists must hold before two steps are paired: the displacement bound
+    /// plus `speedFactor` times the last drift plus `skinFraction` of the skin must stay within
+    /// what keeps the lists valid (defaults 16 and 1/16). Throws std::invalid_argument unless
+    /// speedFactor >= 1 and 0 <= skinFraction < 0.5. Smaller margins are for tests of the
+    /// failure, which a particle then reaches by accelerating less.
+    void setPairedStepsMargin(double speedFactor, double skinFraction);
 
     /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
@@ -243,7 +267,31 @@ private:
         std::size_t rebuilds = 0;
     };
     PairLoopTiming startPairLoop();
-    void finishPairLoop(const PairLoopTiming& timing);
+    /// Records the pair loop's time since `timing`, shared by `steps` force computations.
+    void finishPairLoop(const PairLoopTiming& timing, unsigned steps = 1);
+    /// Step k's part of moveAndComputeForces before its forces (one thread): the move unless
+    /// done ahead, the displacement bound or measurement, a renumbering if asked, a rebuild if the
+    /// lists are stale. Returns the move's check.
+    DisplacementCheck moveAndUpdateLists(ParticleHandler& particles, const WallHandler& walls,
+                                         double timeStep, bool renumber, const ParticleRangeMove& move);
+    /// True if the lists will hold for the step after the one just decided on, by the margin of
+    /// setPairedStepsMargin, given that step's move `moved` (paired steps).
+    bool listsHoldForNextStep(const ParticleHandler& particles, const WallHandler& walls,
+                              const DisplacementCheck& moved, double timeStep) const;
+    /// Two steps in one pass (paired steps): the current one and the next, whose lists must
+    /// hold (listsHoldForNextStep); both end with `kickAndMoveAhead`.
+    void computePairedSteps(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
+                            double timeStep, const ParticleRangeMove& kickAndMoveAhead);
+    template <bool Friction>
+    void computePairedStepsInChunks(ParticleHandler& particles, WallHandler& walls,
+                                    const SpeciesHandler& species, double timeStep,
+                                    const ParticleRangeMove& kickAndMoveAhead, DisplacementCheck& movedSecond,
+                                    DisplacementCheck& movedThird);
+    /// A chunk's pair rows (the active pair loop) and wall contacts, the serial loops' order.
+    template <bool Friction>
+    void computeChunkForces(ParticleHandler& particles, const WallHandler& walls,
+                            const SpeciesHandler& species, double timeStep, std::uint32_t begin,
+                            std::uint32_t end);
     template <bool Friction>
     void computeWallForcesOfRange(ParticleHandler& particles, const WallHandler& walls,
                                   const SpeciesHandler& species, double timeStep, std::uint32_t begin,
@@ -369,6 +417,10 @@ private:
     /// The last force loop, moving ahead, also set every particle's force to m g and its torque to
     /// zero for the next step (computeForcesInChunks).
     bool gravitySetAhead_ = false;
+    bool pairedSteps_ = true;         ///< see setPairedSteps
+    std::size_t pairedStepCount_ = 0; ///< see pairedStepCount
+    double pairedSpeedFactor_ = 16.0; ///< see setPairedStepsMargin
+    double pairedSkinFraction_ = 1.0 / 16.0;
 };
 
 template <class Visitor>

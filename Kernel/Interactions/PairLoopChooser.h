@@ -61,6 +61,19 @@ public:
         return choice_;
     }
 
+    /// True if none of the next `count` force computations belongs to a trial, so all of them run
+    /// next()'s loop (two steps that share a pass share their loop too).
+    bool sameLoopFor(std::uint64_t count) const {
+        if (mode_ != PairLoop::automatic) {
+            return true;
+        }
+        for (std::uint64_t k = 0; k < count; ++k) {
+            if ((calls_ + k) % cycle < 2 * trialSteps) {
+                return false;
+            }
+        }
+        return true;
+    }
     /// Records that a force computation ran with next()'s loop, taking `seconds` (`rebuilt`: it
     /// rebuilt the lists, so its time says nothing about the loop).
     void record(double seconds, bool rebuilt) {

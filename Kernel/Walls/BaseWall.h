@@ -53,6 +53,10 @@ public:
     virtual void kick(double /*halfTimeStep*/) {}
     /// Moves the wall to its state at `newTime`, one `timeStep` after the current time (see kick).
     virtual void drift(double /*newTime*/, double /*timeStep*/) {}
+    /// True if kick or drift can change the wall (a motion law, or a free wall's own motion).
+    /// While no wall can, quiet steps on one thread may start a step before the last one's
+    /// boundary (InteractionHandler, "paired steps").
+    virtual bool movesWithTime() const { return false; }
 
     /// State beyond origin and velocity that a wall type needs to continue a run exactly (e.g. a
     /// free wall's mass and friction state), as stored in restart files. Plain walls have none.

@@ -44,6 +44,8 @@ public:
 
     /// True if the wall follows a motion law (setConstantVelocity or setPrescribedMotion).
     bool isPrescribed() const { return static_cast<bool>(position_); }
+    /// A wall on a motion law moves; a fixed one does not, whatever velocity setState gave it.
+    bool movesWithTime() const override { return isPrescribed(); }
 
 private:
     Vec3 normal_;

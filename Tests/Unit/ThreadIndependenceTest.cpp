@@ -6,6 +6,7 @@
 // step's force loop (QuietSteps).
 
 #include "DPMBase.h"
+#include "Interactions/NumericalInstability.h"
 #include "Particles/RandomInsertion.h"
 
 #include <gtest/gtest.h>
@@ -21,8 +22,9 @@ namespace {
 
 class Pour : public DPMBase {
 public:
-    explicit Pour(unsigned threads, std::uint64_t sortInterval = 0, bool friction = true)
-        : friction_(friction) {
+    explicit Pour(unsigned threads, std::uint64_t sortInterval = 0, bool friction = true,
+                  bool movingWall = true)
+        : friction_(friction), movingWall_(movingWall) {
         interactions().setThreadCount(threads);
         setSortInterval(sortInterval);
     }
@@ -37,9 +39,10 @@ public:
         species().setPairLaw(grain, wall, LinearViscoelasticFrictionLaw(law));
         walls().emplace<InfiniteWall>("base", wall, Vec3(0, 0, -1), Vec3(0, 0, 0));
         walls().emplace<InfiniteWall>("x0", wall, Vec3(-1, 0, 0), Vec3(0, 0, 0));
-        walls()
-            .emplace<InfiniteWall>("x1", wall, Vec3(1, 0, 0), Vec3(0.03, 0, 0))
-            .setConstantVelocity(Vec3(0.05, 0, 0));
+        InfiniteWall& x1 = walls().emplace<InfiniteWall>("x1", wall, Vec3(1, 0, 0), Vec3(0.03, 0, 0));
+        if (movingWall_) {
+            x1.setConstantVelocity(Vec3(0.05, 0, 0));
+        }
         walls().emplace<InfiniteWall>("y0", wall, Vec3(0, -1, 0), Vec3(0, 0, 0));
         walls().emplace<InfiniteWall>("y1", wall, Vec3(0, 1, 0), Vec3(0, 0.03, 0));
         RandomInsertionSettings insertion;
@@ -51,6 +54,7 @@ public:
 
 private:
     bool friction_;
+    bool movingWall_;
 };
 
 bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -361,6 +365,82 @@ TEST(QuietSteps, StretchesRebuildWhereSingleStepsDoAndMeasureDisplacementsOnlyNe
     EXPECT_EQ(settling[0], 40 * stretch) << "a single step measures every time";
     EXPECT_LT(settling[1], settling[0] / 4);
     EXPECT_LT(settling[2], settling[0] / 4);
+}
+
+TEST(QuietSteps, PairedStepsGiveTheBitsOfSingleSteps) {
+    // Between fixed walls a quiet stretch on one thread takes two steps per pass wherever the lists
+    // hold by a wide margin for the second (InteractionHandler, PairedSteps.cpp). The same pour as
+    // above, in the same stretches (renumbered every 500 steps, rebuilt while it falls), with and
+    // without friction, in chunks of 64 and the default, must give the single steps' bits, and
+    // many of its steps must have been paired; with paired steps off, none is.
+    for (const bool friction : {true, false}) {
+        Pour single(1, 500, friction, false), paired(1, 500, friction, false),
+            pairedChunksOf64(1, 500, friction, false), unpaired(1, 500, friction, false);
+        pairedChunksOf64.interactions().setForceChunk(64);
+        unpaired.interactions().setPairedSteps(false);
+        const std::vector<std::uint64_t> stretches{1, 2, 3, 7, 250, 1500, 999, 1, 1240};
+        std::uint64_t total = 0;
+        for (const std::uint64_t stretch : stretches) {
+            for (std::uint64_t k = 0; k < stretch; ++k) {
+                single.timeStep();
+            }
+            for (Pour* run : {&paired, &pairedChunksOf64, &unpaired}) {
+                run->quietTimeSteps(stretch);
+                EXPECT_FALSE(run->interactions().movedAhead()) << "a stretch ends at a whole step";
+            }
+            total += stretch;
+        }
+        EXPECT_GT(single.interactions().rebuildCount(), 5u);
+        EXPECT_GT(single.contactStatistics().particleContacts, 100u);
+        for (const Pour* run : {&paired, &pairedChunksOf64, &unpaired}) {
+            EXPECT_EQ(run->step(), total);
+            EXPECT_EQ(run->interactions().rebuildCount(), single.interactions().rebuildCount());
+            expectSameState(single, *run);
+        }
+        // (The falling pour often comes near a rebuild, where steps are not paired: 43 % are.)
+        EXPECT_GT(2 * paired.interactions().pairedStepCount(), total / 3) << "a third of the steps paired";
+        EXPECT_GT(2 * pairedChunksOf64.interactions().pairedStepCount(), total / 3);
+        EXPECT_EQ(unpaired.interactions().pairedStepCount(), 0u);
+        EXPECT_EQ(single.interactions().pairedStepCount(), 0u) << "single steps never pair";
+    }
+}
+
+TEST(QuietSteps, PairedStepsAreNotTakenBesideAMovingWallOrOnTwoThreads) {
+    // A wall on a motion law moves in every step's boundary, which the second step of a pair would
+    // run ahead of; two threads take their own quiet steps (ParallelForces.cpp).
+    Pour movingWall(1, 500, true, true), onTwo(2, 500, true, false);
+    movingWall.quietTimeSteps(300);
+    onTwo.quietTimeSteps(300);
+    EXPECT_EQ(movingWall.interactions().pairedStepCount(), 0u);
+    EXPECT_EQ(onTwo.interactions().pairedStepCount(), 0u);
+}
+
+TEST(QuietSteps, ASecondStepWhoseListsWentStaleStopsTheRunInsteadOfMissingContacts) {
+    // Grains falling from rest speed up by g dt every step: from the first steps on each drift is
+    // far longer than the one before. Without its margin (the next drift expected only as long as
+    // the last), with a skin so thin that the bound reaches it within a few steps, the pair's
+    // second step finds its lists stale, which single steps would have rebuilt: the run must stop
+    // with NumericalInstability. With the default margin and skin the same fall pairs safely.
+    Pour marginless(1, 0, true, false), withMargin(1, 0, true, false), single(1, 0, true, false);
+    marginless.interactions().setSkinFraction(1e-4);
+    marginless.interactions().setPairedStepsMargin(1.0, 0.0);
+    try {
+        marginless.quietTimeSteps(200);
+        ADD_FAILURE() << "the stale second step went unnoticed";
+    } catch (const NumericalInstability& error) {
+        EXPECT_NE(std::string(error.what()).find("went stale for the second step of a pair"),
+                  std::string::npos)
+            << error.what();
+    }
+    withMargin.quietTimeSteps(200);
+    for (int k = 0; k < 200; ++k) {
+        single.timeStep();
+    }
+    expectSameState(single, withMargin);
+    EXPECT_GT(withMargin.interactions().pairedStepCount(), 0u);
+    EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(0.5, 0.0), std::invalid_argument);
+    EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(16.0, 0.5), std::invalid_argument);
+    EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(std::nan(""), 0.0), std::invalid_argument);
 }
 
 TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
