@@ -9,11 +9,14 @@
 ///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
 ///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
-///     [--pair-loop automatic|rows|branch-free] [--stepping quiet|single]
+///     [--pair-loop automatic|rows|branch-free] [--stepping quiet|unpaired|single]
 ///
 /// `--stepping quiet` (the default) takes each repeat's steps in one DPMBase::quietTimeSteps call
-/// (no output runs between them, and the next step's drift is done in this step's force loop);
-/// `single` calls timeStep() once per step, as a driver with per-step hooks does.
+/// (no output runs between them, and the next step's drift is done in this step's force loop; on
+/// one thread two steps share a pass where they can, InteractionHandler's paired steps);
+/// `unpaired` does the same with paired steps off; `single` calls timeStep() once per step, as a
+/// driver with per-step hooks does. The last column is the share of the timed steps that were
+/// paired.
 ///
 /// The machine's speed drifts by tens of per cent between minutes, and a size's repeats run
 /// within the same minute or two: `--interleave` keeps every size in memory and runs one repeat of
@@ -152,6 +155,8 @@ struct SizeCase {
     double n = 0.0;                              ///< particles, over all beds
     double bytesPerParticle = 0.0;               ///< growth of the peak resident set over n
     std::size_t rebuildsBefore = 0;              ///< list rebuilds before the timed steps
+    std::size_t pairedBefore = 0;                ///< pairs of paired steps before the timed steps
+    double timedSteps = 0.0;                     ///< steps of each bed in the timed repeats
     std::vector<double> rates;                   ///< particle-timesteps per second of each repeat, in order
 
     /// The list rebuilds so far, over all beds.
@@ -159,6 +164,14 @@ struct SizeCase {
         std::size_t count = 0;
         for (const auto& bed : beds) {
             count += bed->interactions().rebuildCount();
+        }
+        return count;
+    }
+    /// The pairs of paired steps so far, over all beds.
+    std::size_t paired() const {
+        std::size_t count = 0;
+        for (const auto& bed : beds) {
+            count += bed->interactions().pairedStepCount();
         }
         return count;
     }
@@ -171,6 +184,7 @@ struct BedSettings {
     std::size_t warmup = 200;       ///< untimed steps
     PairLoop pairLoop = PairLoop::automatic;
     std::uint32_t forceChunk = InteractionHandler::defaultForceChunk; ///< particles per force-loop chunk
+    bool pairedSteps = true; ///< quiet steps may pair (InteractionHandler::setPairedSteps)
 };
 
 /// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
@@ -181,6 +195,7 @@ std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies,
                                             settings.threads, symmetry);
     tiled->interactions().setPairLoop(settings.pairLoop);
     tiled->interactions().setForceChunk(settings.forceChunk);
+    tiled->interactions().setPairedSteps(settings.pairedSteps);
     tiled->initialize();
     if (settings.sortInterval > 0) {
         tiled->setSortInterval(settings.sortInterval);
@@ -207,6 +222,7 @@ SizeCase prepareSize(const RestartData& bed, std::size_t copies, const BedSettin
         size.n += static_cast<double>(tiled->particles().size());
     }
     size.rebuildsBefore = size.rebuilds();
+    size.pairedBefore = size.paired();
     return size;
 }
 
@@ -230,6 +246,7 @@ void timeRepeat(SizeCase& size, std::size_t steps, Stepping stepping) {
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     size.rates.push_back(size.n * static_cast<double>(steps) / seconds);
+    size.timedSteps += static_cast<double>(steps);
 }
 
 double median(std::vector<double> values) {
@@ -251,11 +268,13 @@ void printSize(const SizeCase& size) {
     }
     const double middle = median(size.rates);
     const PairLoop loop = size.beds.front()->interactions().pairLoopInUse();
-    std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu %12s\n", n, middle,
+    const double pairedShare = 2.0 * static_cast<double>(size.paired() - size.pairedBefore) /
+                               (size.timedSteps * static_cast<double>(size.beds.size()));
+    std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu %12s %7.2f\n", n, middle,
                 *std::min_element(size.rates.begin(), size.rates.end()),
                 *std::max_element(size.rates.begin(), size.rates.end()), 1e9 / middle, size.bytesPerParticle,
                 contacts / n, kineticEnergy / n, listPairs / n, size.rebuilds() - size.rebuildsBefore,
-                loop == PairLoop::branchFree ? "branch-free" : "rows");
+                loop == PairLoop::branchFree ? "branch-free" : "rows", pairedShare);
 }
 
 /// Each size's cost relative to its round's median over the sizes (median over the rounds), and
@@ -318,7 +337,8 @@ int main(int argc, char** argv) {
         "(K identical beds)")("pair-loop", po::value(&pairLoopName)->default_value(pairLoopName),
                               "automatic (timed now and then, the faster runs), rows or branch-free")(
         "stepping", po::value(&steppingName)->default_value(steppingName),
-        "quiet (each repeat's steps in one quietTimeSteps call) or single (one timeStep call per step)")(
+        "quiet (each repeat's steps in one quietTimeSteps call), unpaired (the same without paired steps) or "
+        "single (one timeStep call per step)")(
         "chunk", po::value(&settings.forceChunk)->default_value(settings.forceChunk),
         "particles per chunk of the force loops (a multiple of 64)");
     try {
@@ -334,15 +354,18 @@ int main(int argc, char** argv) {
                                                    {"rows", PairLoop::rows},
                                                    {"branch-free", PairLoop::branchFree}});
         const Stepping stepping = namedChoice<Stepping>(
-            "--stepping", steppingName, {{"quiet", Stepping::quiet}, {"single", Stepping::single}});
+            "--stepping", steppingName,
+            {{"quiet", Stepping::quiet}, {"unpaired", Stepping::quiet}, {"single", Stepping::single}});
+        settings.pairedSteps = steppingName != "unpaired";
         const RestartData bed = readRestartFile(bedFile);
-        // The last five columns tell how much of the bed is at rest and what the force loop walks:
+        // The last six columns tell how much of the bed is at rest and what the force loop walks:
         // contacts per particle (pair and wall contacts after the timed steps), the mean kinetic
         // energy per particle, the neighbour-list pairs per particle, the list rebuilds during
-        // the timed steps and the pair loop of the last step (of the first bed).
-        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s %12s\n", "N", "pts/s median", "min",
+        // the timed steps, the pair loop of the last step (of the first bed) and the share of
+        // the timed steps that were paired.
+        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s %12s %7s\n", "N", "pts/s median", "min",
                     "max", "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds",
-                    "pair loop");
+                    "pair loop", "paired");
         const std::vector<std::size_t> sizes = parseCommaList(copiesText);
         if (!interleave) {
             for (std::size_t copies : sizes) {

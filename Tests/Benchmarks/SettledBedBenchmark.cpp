@@ -17,8 +17,9 @@
 /// chunks of N particles, a multiple of 64, instead of 2048) or `rows` / `branchfree` (that pair
 /// loop instead of the automatic choice, PairLoopChooser.h) or `quiet` (each repeat's steps in
 /// one DPMBase::quietTimeSteps call: on one thread the next step's drift in this step's force loop,
-/// on several the steps of a balancer window in one thread-team job; the other variants call
-/// timeStep() once per step). Parts joined by '+' apply together (`--compare
+/// and two steps per pass where they can (paired steps), on several the steps of a balancer window
+/// in one thread-team job; the other variants call timeStep() once per step) or `unpaired` (with
+/// `quiet`: paired steps off). Parts joined by '+' apply together (`--compare
 /// threads1+quiet,threads2+quiet`). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
@@ -87,6 +88,7 @@ struct Variant {
     std::uint32_t forceChunk = 0;            ///< particles per chunk of the force loops; 0 = the default
     PairLoop pairLoop = PairLoop::automatic; ///< the pair loop (PairLoopChooser.h)
     bool quiet = false;                      ///< a repeat's steps in one quietTimeSteps call
+    bool pairedSteps = true;                 ///< quiet steps may pair (InteractionHandler::setPairedSteps)
 };
 
 const char* pairLoopName(PairLoop loop) {
@@ -145,6 +147,8 @@ void applyVariantPart(Variant& variant, const std::string& name) {
         variant.pairLoop = PairLoop::branchFree;
     } else if (name == "quiet") {
         variant.quiet = true;
+    } else if (name == "unpaired") {
+        variant.pairedSteps = false;
     } else if (name.rfind("chunk", 0) == 0) {
         variant.forceChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
         if (variant.forceChunk % wallSumBlock != 0) {
@@ -152,9 +156,9 @@ void applyVariantPart(Variant& variant, const std::string& name) {
                                         std::to_string(wallSumBlock) + " particles");
         }
     } else {
-        throw std::invalid_argument(
-            "unknown variant '" + name +
-            "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>, rows, branchfree, quiet)");
+        throw std::invalid_argument("unknown variant '" + name +
+                                    "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>, "
+                                    "rows, branchfree, quiet, unpaired)");
     }
 }
 
@@ -357,9 +361,9 @@ int main(int argc, char** argv) {
         "variants to time alternately, comma-separated: base, frictionless, vtk<N>, cg<N> (N = steps), "
         "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter), chunk<N> (force "
         "loops in chunks of N particles, a multiple of 64), rows / branchfree (that pair loop, not the "
-        "automatic choice), quiet (a repeat's steps in one quietTimeSteps call)")(
-        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
-        "folder for the vtk<N> variants' frames")(
+        "automatic choice), quiet (a repeat's steps in one quietTimeSteps call), unpaired (quiet steps "
+        "without paired steps)")("scratch", po::value(&settings.scratch)->default_value(settings.scratch),
+                                 "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
         "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
@@ -468,6 +472,7 @@ int main(int argc, char** argv) {
             copy.interactions().setForceChunk(variant.forceChunk);
         }
         copy.interactions().setPairLoop(variant.pairLoop);
+        copy.interactions().setPairedSteps(variant.pairedSteps);
         applyRestart(restart, copy);
         if (settings.sortInterval > 0) {
             copy.setSortInterval(settings.sortInterval);
