@@ -323,14 +323,15 @@ void InteractionHandler::computeForcesOnThreads(ParticleHandler& particles, Wall
                                                 const SpeciesHandler& species, const Vec3& gravity,
                                                 double timeStep, bool renumber, const ParticleRangeMove* move,
                                                 const ParticleRangeAction& afterForces, std::uint64_t steps,
-                                                const StepBoundary* boundary) {
+                                                const StepBoundary* boundary,
+                                                const ParticleRangeMove* kickAndMoveAhead) {
     gravitySetAhead_ = false; // the parallel loops set m g themselves
     if (species.anyFriction()) {
         computeForcesInParallel<true>(particles, walls, species, gravity, timeStep, renumber, move,
-                                      afterForces, steps, boundary);
+                                      afterForces, steps, boundary, kickAndMoveAhead);
     } else {
         computeForcesInParallel<false>(particles, walls, species, gravity, timeStep, renumber, move,
-                                       afterForces, steps, boundary);
+                                       afterForces, steps, boundary, kickAndMoveAhead);
     }
 }
 
@@ -391,7 +392,7 @@ void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, Parti
     }
     if (threads_ > 1) {
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, renumber, &move, afterForces,
-                               steps, &boundary);
+                               steps, &boundary, &kickAndMoveAhead);
         return;
     }
     for (std::uint64_t k = 0; k < steps; ++k) {

@@ -149,7 +149,8 @@ public:
     /// on one thread; then computeForces' work with `afterForces`. The walls must have moved
     /// already. Throws NumericalInstability, computing no forces, if a position is not finite.
     ///
-    /// `kickAndMoveAhead` (one thread only; ignored on several): if given, the force loop applies
+    /// `kickAndMoveAhead` (one thread only here; on several, moveAndComputeForcesForSteps uses it
+    /// within each thread-team job): if given, the force loop applies
     /// it to each chunk instead of `afterForces`, while the chunk is in the cache: this step's
     /// second half kick, the next step's first half kick and drift, and the next step's force
     /// and torque set to m g and zero (kickAndStartNextStepParticleRange); the next call then
@@ -184,8 +185,9 @@ public:
     /// is its flag) and the last finished by the caller, with `boundary` between each two. On
     /// several threads the steps run in as few thread-team jobs as the range balancer allows (its
     /// ranges hold for 64 steps): between two steps member 0 waits only for the other members'
-    /// forces, does the boundary's work and its own move while they move theirs, and the members
-    /// meet at the barrier after the move, instead of ending one job and starting the next.
+    /// forces and does the boundary's work, and the members meet at the barrier of the next step's
+    /// decision, instead of ending one job and starting the next; each step of a job but its last
+    /// does the next step's move in its force loop (`kickAndMoveAhead`), as on one thread.
     /// Same bits as single calls. Throws NumericalInstability as moveAndComputeForces does, the
     /// steps before the failing one done.
     ///
@@ -300,18 +302,29 @@ private:
     void computeForcesOnThreads(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                                 const Vec3& gravity, double timeStep, bool renumber,
                                 const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
-                                std::uint64_t steps = 1, const StepBoundary* boundary = nullptr);
+                                std::uint64_t steps = 1, const StepBoundary* boundary = nullptr,
+                                const ParticleRangeMove* kickAndMoveAhead = nullptr);
     template <bool Friction>
     void computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
                                  const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                  bool renumber, const ParticleRangeMove* move,
                                  const ParticleRangeAction& afterForces, std::uint64_t steps,
-                                 const StepBoundary* boundary);
+                                 const StepBoundary* boundary, const ParticleRangeMove* kickAndMoveAhead);
+    /// How a step of stepOnThread starts and ends: `measure` its move's displacements; `movedAhead`:
+    /// the last step did the move already (its check is in the scratch's moved[parity]); and if
+    /// `kickAndMoveAhead` is given, each chunk ends with it in place of afterForces, its check
+    /// going to moved[1 - parity].
+    struct ThreadStepEnds {
+        unsigned parity = 0;
+        bool measure = false;
+        bool movedAhead = false;
+        const ParticleRangeMove* kickAndMoveAhead = nullptr;
+    };
     template <bool Friction>
     bool stepOnThread(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                       const Vec3& gravity, double timeStep, const bool& renumber,
                       const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
-                      ThreadTeam& threadTeam, unsigned team, unsigned parity, bool measure);
+                      ThreadTeam& threadTeam, unsigned team, const ThreadStepEnds& ends);
     /// Sets each wall's force and torque from its block sums (the serial and parallel loops).
     void sumWallForces(WallHandler& walls) const;
     void prepareParallelBuffers(const ParticleHandler& particles, const WallHandler& walls, bool friction);
@@ -329,7 +342,7 @@ private:
     template <bool Friction>
     void computeForcesOfRange(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                               const Vec3& gravity, double timeStep, unsigned team,
-                              const ParticleRangeAction& afterForces);
+                              const ParticleRangeAction& afterForces, const ThreadStepEnds& ends);
     void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     /// The law of every particle pair if all particles are of one species (commonSpecies_), else null.

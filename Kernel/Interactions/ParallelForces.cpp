@@ -26,9 +26,12 @@
 //  3. (after the team's job) each wall's total is summed from the block sums.
 // During quiet steps (moveAndComputeForcesForSteps) one job takes the steps of a balancer window:
 // there 3. and the walls' and the clock's work fall to member 0 between two steps, after the
-// others' "forces done" signals, while the others already do 0. of the next step; everyone meets
-// at 0.'s barrier. A thread may thus write the next step's displacements while member 0 still
-// reads this step's, which is why they are kept per step parity.
+// others' "forces done" signals, while the others already go on with the next step; everyone
+// meets at 0.'s barrier. Every step of the job but its last does 0. of the next step in its force
+// loop, chunk by chunk after the second half kick, as one thread does (kickAndMoveAhead): then 0.
+// of the next step is only its barrier and decision. A thread may thus write the next step's
+// displacements while member 0 still reads this step's, which is why they are kept per step
+// parity.
 // The signals replace a barrier between 1 and 2, at which every thread waited for the slowest.
 // A later range evaluates the crossing pairs, not the rows' owner, because it can do so at once,
 // while the owner has most of its rows to do first; the owner's wait is what keeps its particles'
@@ -93,12 +96,10 @@ void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles
 }
 
 template <bool Friction>
-void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, WallHandler& walls,
-                                                 const SpeciesHandler& species, const Vec3& gravity,
-                                                 double timeStep, bool renumber,
-                                                 const ParticleRangeMove* move,
-                                                 const ParticleRangeAction& afterForces, std::uint64_t steps,
-                                                 const StepBoundary* boundary) {
+void InteractionHandler::computeForcesInParallel(
+    ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species, const Vec3& gravity,
+    double timeStep, bool renumber, const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
+    std::uint64_t steps, const StepBoundary* boundary, const ParticleRangeMove* kickAndMoveAhead) {
     const unsigned teams = threads_;
     scratch_.resize(teams);
     if (crossingReady_.size() != teams) {
@@ -151,11 +152,15 @@ void InteractionHandler::computeForcesInParallel(ParticleHandler& particles, Wal
                     balancer_.recordOtherWork(0, wallClockSeconds() - otherWorkStart);
                     ++forcePass_;
                 }
-                // The call's first move measures the displacements; the later ones bound them.
-                const bool measure = done == 0 && k == 0;
+                // The call's first move measures the displacements; the later ones bound them. Within
+                // a job each step but the last does the next one's move in its force loop.
+                ThreadStepEnds ends;
+                ends.parity = static_cast<unsigned>(k % 2);
+                ends.measure = done == 0 && k == 0;
+                ends.movedAhead = kickAndMoveAhead != nullptr && k > 0;
+                ends.kickAndMoveAhead = k + 1 < jobSteps ? kickAndMoveAhead : nullptr;
                 if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,
-                                            move, afterForces, threadTeam, team, static_cast<unsigned>(k % 2),
-                                            measure)) {
+                                            move, afterForces, threadTeam, team, ends)) {
                     if (team == 0) {
                         stopped = true;
                     }
@@ -195,7 +200,9 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                       const bool& renumber, const ParticleRangeMove* move,
                                       const ParticleRangeAction& afterForces, ThreadTeam& threadTeam,
-                                      unsigned team, unsigned parity, bool measure) {
+                                      unsigned team, const ThreadStepEnds& ends) {
+    const unsigned parity = ends.parity;
+    const bool measure = ends.measure;
     // `renumber` is read only after the barrier: member 0 sets it for this step while the others move.
     const auto teams = static_cast<unsigned>(scratch_.size());
     auto anyFailure = [&] {
@@ -205,10 +212,13 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
     if (move != nullptr) {
         // 0. The time loop's kick and drift of this thread's range; then every thread takes the
         // same decision from all the ranges' displacements.
-        const std::vector<std::int64_t>& start = balancer_.currentRanges();
-        scratch_[team].moved[parity] =
-            (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]),
-                    measure ? positionsAtLastBuild(particles.size()) : nullptr);
+        // (Moved ahead, the last step's force loop did the move and its check.)
+        if (!ends.movedAhead) {
+            const std::vector<std::int64_t>& start = balancer_.currentRanges();
+            scratch_[team].moved[parity] =
+                (*move)(static_cast<std::size_t>(start[team]), static_cast<std::size_t>(start[team + 1]),
+                        measure ? positionsAtLastBuild(particles.size()) : nullptr);
+        }
         threadTeam.barrier(team);
         DisplacementCheck all;
         for (unsigned t = 0; t < teams; ++t) {
@@ -250,7 +260,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
         }
     }
     try {
-        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces);
+        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces, ends);
     } catch (...) {
         scratch_[team].failure = std::current_exception(); // seen by all at the next barrier
     }
@@ -265,7 +275,8 @@ template <bool Friction>
 void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHandler& walls,
                                               const SpeciesHandler& species, const Vec3& gravity,
                                               double timeStep, unsigned team,
-                                              const ParticleRangeAction& afterForces) {
+                                              const ParticleRangeAction& afterForces,
+                                              const ThreadStepEnds& ends) {
     const Vec3* const position = particles.position.data();
     const double* const radius = particles.radius.data();
     const std::uint32_t* const rowStart = pairs_.rowStart.data();
@@ -291,6 +302,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         const std::int64_t begin = ranges[team];
         const std::int64_t end = ranges[team + 1];
         PairContactBlock& block = scratch_[team].pairs;
+        DisplacementCheck nextMoved; // the next step's move, if done here (ends.kickAndMoveAhead)
 
         // 1. The crossing pairs into this range, into the per-pair buffers.
         auto storeCrossing = [&]() {
@@ -477,12 +489,21 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             computeWallForcesOfRange<Friction>(particles, walls, species, timeStep,
                                                static_cast<std::uint32_t>(chunkBegin),
                                                static_cast<std::uint32_t>(chunkEnd), scratch_[team].walls);
-            if (afterForces) {
+            // Then the second half kick, or in a quiet job also the next step's first half kick
+            // and drift: no other thread reads the chunk's particles any more (those that lower
+            // ranges' crossing pairs read lie beyond waitRow, whose wait has passed).
+            if (ends.kickAndMoveAhead) {
+                nextMoved.include((*ends.kickAndMoveAhead)(static_cast<std::size_t>(chunkBegin),
+                                                           static_cast<std::size_t>(chunkEnd), nullptr));
+            } else if (afterForces) {
                 afterForces(static_cast<std::size_t>(chunkBegin), static_cast<std::size_t>(chunkEnd));
             }
         }
         if (waitRow == end) {
             waitForLaterRanges(); // an empty range
+        }
+        if (ends.kickAndMoveAhead) {
+            scratch_[team].moved[1 - ends.parity] = nextMoved;
         }
         balancer_.record(team, wallClockSeconds() - workStart - waited);
     }
@@ -490,19 +511,23 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
 
 template void InteractionHandler::computeForcesOfRange<true>(ParticleHandler&, WallHandler&,
                                                              const SpeciesHandler&, const Vec3&, double,
-                                                             unsigned, const ParticleRangeAction&);
+                                                             unsigned, const ParticleRangeAction&,
+                                                             const ThreadStepEnds&);
 template void InteractionHandler::computeForcesOfRange<false>(ParticleHandler&, WallHandler&,
                                                               const SpeciesHandler&, const Vec3&, double,
-                                                              unsigned, const ParticleRangeAction&);
+                                                              unsigned, const ParticleRangeAction&,
+                                                              const ThreadStepEnds&);
 template void InteractionHandler::computeForcesInParallel<true>(ParticleHandler&, WallHandler&,
                                                                 const SpeciesHandler&, const Vec3&, double,
                                                                 bool, const ParticleRangeMove*,
                                                                 const ParticleRangeAction&, std::uint64_t,
-                                                                const StepBoundary*);
+                                                                const StepBoundary*,
+                                                                const ParticleRangeMove*);
 template void InteractionHandler::computeForcesInParallel<false>(ParticleHandler&, WallHandler&,
                                                                  const SpeciesHandler&, const Vec3&, double,
                                                                  bool, const ParticleRangeMove*,
                                                                  const ParticleRangeAction&, std::uint64_t,
-                                                                 const StepBoundary*);
+                                                                 const StepBoundary*,
+                                                                 const ParticleRangeMove*);
 
 } // namespace janssen
