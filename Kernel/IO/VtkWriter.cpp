@@ -25,6 +25,7 @@
 #include <array>
 #include <charconv>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -48,7 +49,7 @@ public:
     std::string message;
 };
 
-vtkNew<vtkDoubleArray> vectorArray(const char* name, const std::vector<Vec3>& values) {
+vtkNew<vtkDoubleArray> vectorArray(const char* name, std::span<const Vec3> values) {
     vtkNew<vtkDoubleArray> array;
     array->SetName(name);
     array->SetNumberOfComponents(3);

@@ -5,6 +5,7 @@
 /// the pair does not touch. The lists hold every pair closer than the interaction distance plus a
 /// skin, so they stay valid until some particle has moved half the skin.
 
+#include "Math/CacheLineArray.h"
 #include "Math/Vec3.h"
 
 #include <algorithm>
@@ -17,17 +18,17 @@ namespace janssen {
 /// partner[rowStart[i] .. rowStart[i+1]), in increasing order of j.
 struct PairList {
     /// Row offsets: particle i's partners start at rowStart[i] (size: particles + 1).
-    std::vector<std::uint32_t> rowStart;
+    CacheLineArray<std::uint32_t> rowStart;
     /// The partner j of each entry.
-    std::vector<std::uint32_t> partner;
+    CacheLineArray<std::uint32_t> partner;
     /// The row i of each entry (the serial loop walks entries, not rows: no branch where a row ends).
-    std::vector<std::uint32_t> owner;
+    CacheLineArray<std::uint32_t> owner;
     /// Each entry's tangential spring.
-    std::vector<Vec3> spring;
+    CacheLineArray<Vec3> spring;
     /// Each entry's reduced mass, 1 / (1/m_i + 1/m_j), as the scalar kernel computes it: worked out
     /// once per build, it spares the vector kernel a division per contact and step, one on its
     /// longest chain (mass, k_n, F_n, the Coulomb limit; Performance.md, fifth session).
-    std::vector<double> reducedMass;
+    CacheLineArray<double> reducedMass;
     /// The largest j - i of any entry: rows further than this below an index have no partner at
     /// or beyond it (the parallel loop's crossing-pair scan starts there).
     std::uint32_t longestReach = 0;

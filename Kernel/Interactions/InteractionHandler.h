@@ -411,7 +411,7 @@ private:
     LinkedCellGrid grid_;
     PairList pairs_;
     std::vector<WallCandidateList> wallLists_;
-    std::vector<Vec3> positionAtBuild_;
+    CacheLineArray<Vec3> positionAtBuild_;
     /// What the rounding of one drift may add to a displacement: a few ulps of the largest
     /// coordinate at the build (DisplacementBound::reset).
     double driftRounding_ = 0.0;

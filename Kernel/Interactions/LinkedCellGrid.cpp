@@ -15,7 +15,7 @@ std::array<int, 3> LinkedCellGrid::cellOf(const Vec3& x) const {
     return c;
 }
 
-void LinkedCellGrid::build(const std::vector<Vec3>& positions, double minimumCellSize) {
+void LinkedCellGrid::build(std::span<const Vec3> positions, double minimumCellSize) {
     if (!(minimumCellSize > 0.0) || !std::isfinite(minimumCellSize)) {
         throw std::invalid_argument("linked cells: cell size must be positive and finite");
     }

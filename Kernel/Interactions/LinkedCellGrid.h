@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace janssen {
@@ -18,7 +19,7 @@ public:
     /// Bins the positions into cells of edge >= minimumCellSize. If the particles are so spread out
     /// that the grid would exceed ~2 cells per particle (a few flying particles), the cells are
     /// enlarged: correctness needs only edge >= minimumCellSize.
-    void build(const std::vector<Vec3>& positions, double minimumCellSize);
+    void build(std::span<const Vec3> positions, double minimumCellSize);
 
     /// Calls visit(j) for every particle j in the 27 cells around the cell of position x
     /// (including the particle itself if x is a particle's position).

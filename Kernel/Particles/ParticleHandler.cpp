@@ -65,9 +65,9 @@ void ParticleHandler::reserve(std::size_t n) {
 }
 
 namespace {
-template <class T>
-void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& newToOld) {
-    std::vector<T> reordered(values.size());
+template <class Array>
+void reorder(Array& values, const std::vector<std::uint32_t>& newToOld) {
+    Array reordered(values.size());
     for (std::size_t k = 0; k < newToOld.size(); ++k) {
         reordered[k] = values[newToOld[k]];
     }

@@ -4,6 +4,7 @@
 /// particle number. The hot loops read and write these arrays directly; there is no per-particle
 /// object, virtual function or allocation.
 
+#include "Math/CacheLineArray.h"
 #include "Math/Vec3.h"
 #include "Species/SpeciesHandler.h"
 
@@ -65,23 +66,23 @@ public:
 
     // The arrays. All have size(); force and torque hold the last computed step's sums.
     /// Centre positions [m].
-    std::vector<Vec3> position;
+    CacheLineArray<Vec3> position;
     /// Velocities [m/s].
-    std::vector<Vec3> velocity;
+    CacheLineArray<Vec3> velocity;
     /// Angular velocities [rad/s].
-    std::vector<Vec3> angularVelocity;
+    CacheLineArray<Vec3> angularVelocity;
     /// Total force of the last force evaluation, gravity included [N].
-    std::vector<Vec3> force;
+    CacheLineArray<Vec3> force;
     /// Total torque of the last force evaluation, about the centre [N m].
-    std::vector<Vec3> torque;
+    CacheLineArray<Vec3> torque;
     /// Radii [m].
-    std::vector<double> radius;
+    CacheLineArray<double> radius;
     /// Masses, rho 4/3 pi r^3 [kg].
-    std::vector<double> mass;
+    CacheLineArray<double> mass;
     /// 1 / mass [1/kg], for the integrator.
-    std::vector<double> inverseMass;
+    CacheLineArray<double> inverseMass;
     /// 1 / (2/5 m r^2) [1/(kg m^2)], for the integrator.
-    std::vector<double> inverseInertia;
+    CacheLineArray<double> inverseInertia;
     /// Each particle's species.
     std::vector<SpeciesIndex> species;
     /// Each particle's persistent id (see ParticleId).

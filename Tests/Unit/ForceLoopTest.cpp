@@ -136,7 +136,7 @@ void expectTheScalarKernelsBits(unsigned threads, PairLoop loop, bool moreSpecie
             ASSERT_FALSE(handler.rebuildIfNeeded(particles, walls)) << "the moves must keep the list";
         }
         const PairList& list = handler.pairList();
-        std::vector<Vec3> springs = list.spring;
+        std::vector<Vec3> springs(list.spring.begin(), list.spring.end());
         for (std::size_t e = 0; e < springs.size(); ++e) {
             const Vec3 separation = particles.position[list.owner[e]] - particles.position[list.partner[e]];
             const double reach = particles.radius[list.owner[e]] + particles.radius[list.partner[e]];

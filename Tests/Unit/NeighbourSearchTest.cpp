@@ -177,7 +177,7 @@ TEST_P(NeighbourSearchTest, RandomConfigurationWithCellEdgeParticles) {
     const double skin = 0.25 * meanRadius;
     const std::size_t edgeGroups = 40, perGroup = 4;
     const std::size_t total = p.size() + edgeGroups * perGroup;
-    std::vector<Vec3> layout = p.position;
+    std::vector<Vec3> layout(p.position.begin(), p.position.end());
     layout.resize(total, Vec3::Constant(0.5 * length));
     LinkedCellGrid grid;
     grid.build(layout, 2.0 * maxRadius + skin);

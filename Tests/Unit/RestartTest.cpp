@@ -92,8 +92,9 @@ const std::string sceneConfig = "[scene]\nparticles = 300\nboxWidth = 0.03\n";
 // ---- Bitwise comparison ----
 
 template <class T>
-bool bitwiseEqual(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+bool bitwiseEqual(const T& a, const T& b) {
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(*a.data())) == 0);
 }
 
 void expectSameParticles(const ParticleHandler& a, const ParticleHandler& b) {

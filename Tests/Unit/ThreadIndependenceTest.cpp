@@ -57,7 +57,7 @@ private:
     bool movingWall_;
 };
 
-bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+bool sameBits(const CacheLineArray<Vec3>& a, const CacheLineArray<Vec3>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
