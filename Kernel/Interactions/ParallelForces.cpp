@@ -490,8 +490,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                                                static_cast<std::uint32_t>(chunkBegin),
                                                static_cast<std::uint32_t>(chunkEnd), scratch_[team].walls);
             // Then the second half kick, or in a quiet job also the next step's first half kick
-            // and drift: no other thread reads the chunk's particles any more (those that lower
-            // ranges' crossing pairs read lie beyond waitRow, whose wait has passed).
+            // and drift: no other thread reads the chunk's particles any more (the rows that the
+            // later ranges' crossing pairs read lie at or beyond waitRow, whose wait has passed).
             if (ends.kickAndMoveAhead) {
                 nextMoved.include((*ends.kickAndMoveAhead)(static_cast<std::size_t>(chunkBegin),
                                                            static_cast<std::size_t>(chunkEnd), nullptr));
