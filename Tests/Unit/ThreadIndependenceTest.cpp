@@ -225,6 +225,26 @@ TEST(ThreadIndependence, FewerParticlesThanThreadsOrNoneStepOnTwoThreads) {
     EXPECT_EQ(empty->walls()[0].force().norm(), 0.0);
 }
 
+TEST(ThreadIndependence, SpringsRestoredMidRunGiveTheSameBitsOnTwoThreads) {
+    // restoreSprings (as a restart file does) empties the lists until the next step rebuilds
+    // them; the two-thread loops size their crossing-pair buffers from the lists and must wait
+    // for that rebuild.
+    Pour serial(1), two(2);
+    for (Pour* run : {&serial, &two}) {
+        for (int k = 0; k < 5000; ++k) {
+            run->timeStep();
+        }
+        run->interactions().restoreSprings(run->interactions().pairSprings(),
+                                           run->interactions().wallSprings());
+        for (int k = 0; k < 300; ++k) {
+            run->timeStep();
+        }
+        run->quietTimeSteps(200);
+    }
+    EXPECT_GT(serial.contactStatistics().particleContacts, 100u);
+    expectSameState(serial, two);
+}
+
 TEST(SkinIndependence, ThinAndThickSkinsGiveTheSameTrajectoryBitForBit) {
     // A pair's force is added only while it touches, in the row's order of partners, so a skin of
     // 1 % or 50 % of the diameter (rebuilds almost every step, or rarely, on one and two threads)
