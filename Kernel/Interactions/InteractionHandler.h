@@ -361,10 +361,8 @@ private:
     std::uint32_t forceChunk_ = defaultForceChunk;
     PairLoopChooser pairLoop_;
     PairLoop activePairLoop_ = PairLoop::rows; ///< the loop of the force computation under way
-    // Buffers of the parallel force loops, sized at each rebuild and for each job's ranges: each
-    // crossing pair's force on i and the torques on i and j (from slot crossingBase_[u] + entry
-    // for the pairs into range u), and for each particle the pairs in which it is the partner j.
-    std::vector<std::int64_t> crossingBase_;
+    // Buffers of the parallel force loops, sized at each rebuild: each pair's force on i and the
+    // torques on i and j, and for each particle the pairs in which it is the partner j.
     std::vector<Vec3> pairForce_;
     std::vector<std::uint8_t> pairTouching_;
 

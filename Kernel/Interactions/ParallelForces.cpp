@@ -83,30 +83,11 @@ void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles
     if (incomingStart_.size() != particles.size() + 1) {
         buildIncomingIndex(particles.size());
     }
-    // The crossing pairs' buffers, for the current ranges: range u's crossing pairs lie in the
-    // rows within the list's reach below its start, so their entries are one contiguous run of
-    // the list, stored from slot crossingBase_[u] + entry (a small fraction of the list in a
-    // wide bed, instead of a slot for every pair). Lists not built for these particles get none:
-    // the step rebuilds them first and calls this again.
-    const std::vector<std::int64_t>& ranges = balancer_.currentRanges();
-    const bool listsBuilt = pairs_.rowStart.size() == particles.size() + 1 && ranges.size() >= 2 &&
-                            ranges.back() == static_cast<std::int64_t>(particles.size());
-    const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
-    crossingBase_.assign(std::max<std::size_t>(ranges.size(), 2) - 1, 0);
-    std::int64_t slots = 0;
-    for (std::size_t u = 1; listsBuilt && u + 1 < ranges.size(); ++u) {
-        const std::int64_t firstEntry =
-            pairs_.rowStart[static_cast<std::size_t>(std::max<std::int64_t>(0, ranges[u] - reach))];
-        const std::int64_t lastEntry = pairs_.rowStart[static_cast<std::size_t>(ranges[u])];
-        crossingBase_[u] = slots - firstEntry;
-        slots += lastEntry - firstEntry;
-    }
-    const auto crossingSlots = static_cast<std::size_t>(slots);
-    pairForce_.resize(crossingSlots);
-    pairTouching_.resize(crossingSlots);
+    pairForce_.resize(pairs_.size());
+    pairTouching_.resize(pairs_.size());
     if (friction) {
-        pairTorqueOnFirst_.resize(crossingSlots);
-        pairTorqueOnSecond_.resize(crossingSlots);
+        pairTorqueOnFirst_.resize(pairs_.size());
+        pairTorqueOnSecond_.resize(pairs_.size());
     }
     wallSums_.resize(walls.size());
     for (WallBlockSums& sums : wallSums_) {
@@ -139,8 +120,8 @@ void InteractionHandler::computeForcesInParallel(
             timing = startPairLoop();
         }
         // The job's ranges, which hold until the balancer next moves the shares.
-        balancer_.ranges(particles.size(), teams);
         prepareParallelBuffers(particles, walls, Friction);
+        balancer_.ranges(particles.size(), teams);
         const std::uint64_t jobSteps = std::min(steps - done, balancer_.stepsBeforeUpdate());
         ++forcePass_; // the number the threads' signals are raised for in this step
         for (ForceScratch& scratch : scratch_) {
@@ -307,7 +288,6 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
     std::uint8_t* const pairTouching = pairTouching_.data();
-    const std::int64_t* const crossingBase = crossingBase_.data();
     const std::uint32_t* const incomingStart = incomingStart_.data();
     const std::uint32_t* const incomingPair = incomingPair_.data();
     const std::uint32_t* const incomingRow = incomingRow_.data();
@@ -323,16 +303,6 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         const std::int64_t end = ranges[team + 1];
         PairContactBlock& block = scratch_[team].pairs;
         DisplacementCheck nextMoved; // the next step's move, if done here (ends.kickAndMoveAhead)
-        // The buffer slot of a crossing pair into this range (entry e), and into a later one.
-        const std::int64_t ownBase = crossingBase[team];
-        auto ownSlot = [&](std::uint32_t e) { return static_cast<std::size_t>(ownBase + e); };
-        auto laterSlot = [&](std::uint32_t e, std::uint32_t j) {
-            unsigned owner = team + 1;
-            while (ranges[owner + 1] <= j) {
-                ++owner;
-            }
-            return static_cast<std::size_t>(crossingBase[owner] + e);
-        };
 
         // 1. The crossing pairs into this range, into the per-pair buffers.
         auto storeCrossing = [&]() {
@@ -342,11 +312,10 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             evaluatePairBlock(block, commonLaw, Friction, timeStep);
             for (std::size_t k = 0; k < block.count; ++k) {
                 const std::uint32_t e = block.entry[k];
-                const std::size_t slot = ownSlot(e);
-                pairForce[slot] = Vec3(block.forceX[k], block.forceY[k], block.forceZ[k]);
+                pairForce[e] = Vec3(block.forceX[k], block.forceY[k], block.forceZ[k]);
                 if constexpr (Friction) {
-                    pairTorqueOnFirst[slot] = Vec3(block.torqueIX[k], block.torqueIY[k], block.torqueIZ[k]);
-                    pairTorqueOnSecond[slot] = Vec3(block.torqueJX[k], block.torqueJY[k], block.torqueJZ[k]);
+                    pairTorqueOnFirst[e] = Vec3(block.torqueIX[k], block.torqueIY[k], block.torqueIZ[k]);
+                    pairTorqueOnSecond[e] = Vec3(block.torqueJX[k], block.torqueJY[k], block.torqueJZ[k]);
                     spring[e] = Vec3(block.springX[k], block.springY[k], block.springZ[k]);
                 }
             }
@@ -374,7 +343,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 const double distanceSquared = separation.squaredNorm();
                 const double radiusSum = row.radius + radius[j];
                 const bool touching = distanceSquared < radiusSum * radiusSum;
-                pairTouching[ownSlot(e)] = touching ? 1 : 0;
+                pairTouching[e] = touching ? 1 : 0;
                 if (!touching) {
                     if constexpr (Friction) {
                         spring[e].setZero();
@@ -400,11 +369,11 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             Vec3 torqueSum = Vec3::Zero();
             for (std::uint32_t k = incomingStart[p]; k < incomingStart[p + 1] && incomingRow[k] < begin;
                  ++k) {
-                const std::size_t slot = ownSlot(incomingPair[k]);
-                if (pairTouching[slot]) {
-                    sum -= pairForce[slot];
+                const std::uint32_t e = incomingPair[k];
+                if (pairTouching[e]) {
+                    sum -= pairForce[e];
                     if constexpr (Friction) {
-                        torqueSum += pairTorqueOnSecond[slot];
+                        torqueSum += pairTorqueOnSecond[e];
                     }
                 }
             }
@@ -414,8 +383,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
 
         // 2b. The rows in order. A buffered crossing pair takes a slot too, so that the block adds
         // everything to i in row order; its results are copied in after the block is evaluated.
-        std::size_t bufferedSlots[PairContactBlock::capacity];    // the block's slots
-        std::size_t bufferedCrossing[PairContactBlock::capacity]; // their crossing buffers' slots
+        std::size_t bufferedSlots[PairContactBlock::capacity];
         std::size_t bufferedCount = 0;
         auto addBlock = [&]() {
             if (block.count == 0) {
@@ -424,15 +392,14 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             evaluatePairBlock(block, commonLaw, Friction, timeStep);
             for (std::size_t b = 0; b < bufferedCount; ++b) {
                 const std::size_t k = bufferedSlots[b];
-                const std::size_t slot = bufferedCrossing[b];
                 const std::uint32_t e = block.entry[k];
-                block.forceX[k] = pairForce[slot].x();
-                block.forceY[k] = pairForce[slot].y();
-                block.forceZ[k] = pairForce[slot].z();
+                block.forceX[k] = pairForce[e].x();
+                block.forceY[k] = pairForce[e].y();
+                block.forceZ[k] = pairForce[e].z();
                 if constexpr (Friction) {
-                    block.torqueIX[k] = pairTorqueOnFirst[slot].x();
-                    block.torqueIY[k] = pairTorqueOnFirst[slot].y();
-                    block.torqueIZ[k] = pairTorqueOnFirst[slot].z();
+                    block.torqueIX[k] = pairTorqueOnFirst[e].x();
+                    block.torqueIY[k] = pairTorqueOnFirst[e].y();
+                    block.torqueIZ[k] = pairTorqueOnFirst[e].z();
                     block.springX[k] = spring[e].x(); // already advanced in phase 1
                     block.springY[k] = spring[e].y();
                     block.springZ[k] = spring[e].z();
@@ -483,8 +450,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                 for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
                     const std::uint32_t j = partner[e];
                     if (j >= end) {
-                        const std::size_t slot = laterSlot(e, j);
-                        if (pairTouching[slot]) {
+                        if (pairTouching[e]) {
                             // Any inputs will do for this slot's lanes: its results are replaced.
                             stagePair(block, i, j, e, Vec3(1, 0, 0));
                             if (commonLaw == nullptr) {
@@ -492,7 +458,6 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
                                     &species.pairLaw(particles.species[i], particles.species[j]);
                             }
                             block.updatesPartner[block.count] = 0;
-                            bufferedCrossing[bufferedCount] = slot;
                             bufferedSlots[bufferedCount++] = block.count++;
                             if (block.full()) {
                                 addBlock();

@@ -227,8 +227,8 @@ TEST(ThreadIndependence, FewerParticlesThanThreadsOrNoneStepOnTwoThreads) {
 
 TEST(ThreadIndependence, SpringsRestoredMidRunGiveTheSameBitsOnTwoThreads) {
     // restoreSprings (as a restart file does) empties the lists until the next step rebuilds
-    // them; the two-thread loops size their crossing-pair buffers from the lists and must wait
-    // for that rebuild.
+    // them: the two-thread loops, which size their buffers at each job's start, must size them
+    // again after that rebuild.
     Pour serial(1), two(2);
     for (Pour* run : {&serial, &two}) {
         for (int k = 0; k < 5000; ++k) {
