@@ -401,17 +401,13 @@ void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, Parti
             renumber = boundary.startStep();
         }
         // Paired steps (PairedSteps.cpp): steps k and k + 1 in one pass. Both must end moved
-        // ahead, the next step must leave walls and numbering alone, and both must run one loop.
+        // ahead, the next step must leave walls and numbering alone, both must run one loop, and
+        // the lists must hold for the next step by the margin.
         const bool mayPair = pairedSteps_ && k + 2 < steps && movedAhead_ && gravitySetAhead_ &&
                              boundary.nextStepStill && boundary.nextStepStill() && pairLoop_.sameLoopFor(2);
-        if (!mayPair) {
-            moveAndComputeForces(particles, walls, species, gravity, timeStep, renumber, move, afterForces,
-                                 k + 1 < steps ? &kickAndMoveAhead : nullptr);
-            continue;
-        }
         const DisplacementCheck moved = moveAndUpdateLists(particles, walls, timeStep, renumber, move);
         const PairLoopTiming timing = startPairLoop();
-        if (listsHoldForNextStep(particles, walls, moved, timeStep)) {
+        if (mayPair && listsHoldForNextStep(particles, walls, moved, timeStep)) {
             computePairedSteps(particles, walls, species, timeStep, kickAndMoveAhead);
             finishPairLoop(timing, 2);
             boundary.finishStep();
@@ -419,7 +415,7 @@ void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, Parti
             ++k;
         } else {
             computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces,
-                                     &kickAndMoveAhead);
+                                     k + 1 < steps ? &kickAndMoveAhead : nullptr);
             finishPairLoop(timing);
         }
     }
