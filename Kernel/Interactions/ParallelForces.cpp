@@ -132,9 +132,10 @@ void InteractionHandler::computeForcesInParallel(
             flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
             for (std::uint64_t k = 0; k < jobSteps; ++k) {
                 if (k > 0 && team == 0) {
-                    // Between two steps of the job: the other members already move their particles
-                    // for the next step; member 0 waits only for their forces, then finishes the
-                    // step and starts the next (neither touches the particles).
+                    // Between two steps of the job: the other members have moved their particles
+                    // for the next step in their force loops (or, without kickAndMoveAhead, move
+                    // them now); member 0 waits only for their forces, then finishes the step and
+                    // starts the next (neither touches the particles).
                     for (unsigned t = 1; t < teams; ++t) {
                         forcesDone_[t].waitFor(forcePass_);
                     }
@@ -149,7 +150,12 @@ void InteractionHandler::computeForcesInParallel(
                     } catch (...) {
                         scratch_[0].failure = std::current_exception();
                     }
-                    balancer_.recordOtherWork(0, wallClockSeconds() - otherWorkStart);
+                    // Member 0's share leaves room for this work only where the others have work
+                    // to do meanwhile, their move; moved ahead, they wait for it at the barrier,
+                    // and the step takes max(forces) + this work whatever the split.
+                    if (kickAndMoveAhead == nullptr) {
+                        balancer_.recordOtherWork(0, wallClockSeconds() - otherWorkStart);
+                    }
                     ++forcePass_;
                 }
                 // The call's first move measures the displacements; the later ones bound them. Within

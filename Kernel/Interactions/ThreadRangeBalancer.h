@@ -42,9 +42,9 @@ public:
     /// Thread `team` took `seconds` for its range of the last ranges() call.
     void record(unsigned team, double seconds);
 
-    /// Thread `team` spent `seconds` of the last step on work outside its range (member 0's work
-    /// between the steps of a job, while the others wait at the next barrier): its share leaves
-    /// room for it.
+    /// Thread `team` spent `seconds` of the last step on work outside its range while the others
+    /// still had work of theirs (member 0's work between the steps of a job, while the others do
+    /// their move for the next step): its share leaves room for it.
     void recordOtherWork(unsigned team, double seconds) {
         if (team < seconds_.size()) {
             seconds_[team] += seconds;
