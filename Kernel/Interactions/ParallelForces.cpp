@@ -427,9 +427,11 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         };
         // In chunks, as on one thread (InteractionHandler.cpp): a chunk's rows, then its wall
         // contacts and its kick. The rows from incomingEnd on get gravity just ahead of the rows
-        // that can reach them (partners in later ranges are buffered, not added here).
+        // that can reach them (partners in later ranges are buffered, not added here); moved
+        // ahead, the last step's loop set every particle's m g and zero torque already
+        // (kickAndStartNextStepParticleRange), and this step adds to those.
         block.count = 0;
-        std::int64_t withGravity = incomingEnd;
+        std::int64_t withGravity = ends.movedAhead ? end : incomingEnd;
         for (std::int64_t chunkBegin = begin; chunkBegin < end; chunkBegin += forceChunk_) {
             const std::int64_t chunkEnd = std::min<std::int64_t>(end, chunkBegin + forceChunk_);
             for (const std::int64_t reached = std::min(end, chunkEnd + reach); withGravity < reached;
