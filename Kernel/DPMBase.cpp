@@ -188,6 +188,7 @@ void DPMBase::initialize() {
         throw std::invalid_argument(message.str());
     }
     rotation_ = species_.anyFriction();
+    interactions_.setMoveStartsForces(true); // particleMove() sets each step's m g
     interactions_.rebuild(particles_, walls_);
     interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
     initialized_ = true;
@@ -204,6 +205,7 @@ void DPMBase::resumeWithoutForceEvaluation(double timeStep) {
     }
     timeStep_ = timeStep;
     rotation_ = species_.anyFriction();
+    interactions_.setMoveStartsForces(true); // particleMove() sets each step's m g
     interactions_.rebuild(particles_, walls_);
     initialized_ = true;
 }
@@ -283,8 +285,8 @@ void DPMBase::finishStep() {
 InteractionHandler::ParticleRangeMove DPMBase::particleMove() {
     // (The lambdas capture one word, which std::function holds without allocating.)
     return [this](std::size_t begin, std::size_t end, const Vec3* reference) {
-        return kickAndDriftParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_, begin, end,
-                                         reference);
+        return kickDriftAndStartForcesParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_,
+                                                    gravity_, begin, end, reference);
     };
 }
 

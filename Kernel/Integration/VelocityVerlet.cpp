@@ -52,15 +52,21 @@ struct FlatArrays {
 /// bounds the displacement then), with the sum of the squares (a NaN or infinity anywhere makes
 /// the sum non-finite; the maximum alone would drop a NaN). Each caller gets only what it uses:
 /// a measured step restarts the bound from the displacements, a bounded one grows it by the speed.
-template <bool MeasureDisplacement>
+/// If StartForces, the kick's force, once used, is set to the step's m g (the force loop then
+/// skips its own pass over the forces to set it).
+template <bool MeasureDisplacement, bool StartForces>
 [[gnu::always_inline]] inline void
-kickAndDriftVelocities(const FlatArrays& a, double halfTimeStep, double timeStep, std::size_t begin,
-                       std::size_t end, double& maxSquared, double& maxSpeedSquared, double& sumSquared) {
+kickAndDriftVelocities(const FlatArrays& a, const double* __restrict mass, const Vec3& gravity,
+                       double halfTimeStep, double timeStep, std::size_t begin, std::size_t end,
+                       double& maxSquared, double& maxSpeedSquared, double& sumSquared) {
     double* __restrict const velocity = a.velocity;
     double* __restrict const position = a.position;
-    const double* __restrict const force = a.force;
+    double* __restrict const force = a.force;
     const double* __restrict const inverseMass = a.inverseMass;
     const double* __restrict const reference = a.reference;
+    const double gx = gravity.x();
+    const double gy = gravity.y();
+    const double gz = gravity.z();
     double largest = 0.0;
     double fastest = 0.0;
     double sum = 0.0;
@@ -91,6 +97,11 @@ kickAndDriftVelocities(const FlatArrays& a, double halfTimeStep, double timeStep
             const double squared = dx * dx + dy * dy + dz * dz;
             largest = std::max(largest, squared);
             sum += squared;
+        }
+        if constexpr (StartForces) {
+            force[3 * i] = mass[i] * gx;
+            force[3 * i + 1] = mass[i] * gy;
+            force[3 * i + 2] = mass[i] * gz;
         }
     }
     maxSquared = std::max(maxSquared, largest);
@@ -171,16 +182,25 @@ JANSSEN_VECTOR_CLONES void kickRange(const FlatArrays& a, double halfTimeStep, b
     }
 }
 
-JANSSEN_VECTOR_CLONES void kickAndDriftRange(const FlatArrays& a, double halfTimeStep, double timeStep,
-                                             bool rotation, std::size_t begin, std::size_t end,
-                                             double& maxSquared, double& maxSpeedSquared,
-                                             double& sumSquared) {
-    if (a.reference != nullptr) {
-        kickAndDriftVelocities<true>(a, halfTimeStep, timeStep, begin, end, maxSquared, maxSpeedSquared,
-                                     sumSquared);
+/// kickAndDriftVelocities for the particles [begin, end) (a measured displacement if `a` has a
+/// reference; the forces started if `mass` is given), then the rotational half kick.
+JANSSEN_VECTOR_CLONES void kickAndDriftRange(const FlatArrays& a, const double* mass, const Vec3& gravity,
+                                             double halfTimeStep, double timeStep, bool rotation,
+                                             std::size_t begin, std::size_t end, double& maxSquared,
+                                             double& maxSpeedSquared, double& sumSquared) {
+    const bool measure = a.reference != nullptr;
+    if (measure && mass != nullptr) {
+        kickAndDriftVelocities<true, true>(a, mass, gravity, halfTimeStep, timeStep, begin, end, maxSquared,
+                                           maxSpeedSquared, sumSquared);
+    } else if (measure) {
+        kickAndDriftVelocities<true, false>(a, mass, gravity, halfTimeStep, timeStep, begin, end, maxSquared,
+                                            maxSpeedSquared, sumSquared);
+    } else if (mass != nullptr) {
+        kickAndDriftVelocities<false, true>(a, mass, gravity, halfTimeStep, timeStep, begin, end, maxSquared,
+                                            maxSpeedSquared, sumSquared);
     } else {
-        kickAndDriftVelocities<false>(a, halfTimeStep, timeStep, begin, end, maxSquared, maxSpeedSquared,
-                                      sumSquared);
+        kickAndDriftVelocities<false, false>(a, mass, gravity, halfTimeStep, timeStep, begin, end, maxSquared,
+                                             maxSpeedSquared, sumSquared);
     }
     if (rotation) {
         kickVectors(a.angularVelocity, a.torque, a.inverseInertia, halfTimeStep, begin, end);
@@ -218,8 +238,25 @@ DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double h
     DisplacementCheck moved;
     double sumSquared = 0.0;
     if (begin < end) {
-        kickAndDriftRange(FlatArrays(particles, reference), halfTimeStep, timeStep, rotation, begin, end,
-                          moved.maxSquared, moved.maxSpeedSquared, sumSquared);
+        kickAndDriftRange(FlatArrays(particles, reference), nullptr, Vec3::Zero(), halfTimeStep, timeStep,
+                          rotation, begin, end, moved.maxSquared, moved.maxSpeedSquared, sumSquared);
+    }
+    moved.nonFinite = !(sumSquared < 1e300);
+    return moved;
+}
+
+DisplacementCheck kickDriftAndStartForcesParticleRange(ParticleHandler& particles, double halfTimeStep,
+                                                       double timeStep, bool rotation, const Vec3& gravity,
+                                                       std::size_t begin, std::size_t end,
+                                                       const Vec3* reference) {
+    DisplacementCheck moved;
+    double sumSquared = 0.0;
+    if (begin < end) {
+        kickAndDriftRange(FlatArrays(particles, reference), particles.mass.data(), gravity, halfTimeStep,
+                          timeStep, rotation, begin, end, moved.maxSquared, moved.maxSpeedSquared,
+                          sumSquared);
+        std::fill(particles.torque.begin() + static_cast<std::ptrdiff_t>(begin),
+                  particles.torque.begin() + static_cast<std::ptrdiff_t>(end), Vec3::Zero());
     }
     moved.nonFinite = !(sumSquared < 1e300);
     return moved;

@@ -26,6 +26,14 @@ DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double h
                                             bool rotation, std::size_t begin, std::size_t end,
                                             const Vec3* reference = nullptr);
 
+/// kickAndDriftParticleRange, and then the step's force and torque set to m g and zero, ready for
+/// its contacts (the force loop need not set them; InteractionHandler::setMoveStartsForces). The
+/// same operations as those passes in turn, so the same bits.
+DisplacementCheck kickDriftAndStartForcesParticleRange(ParticleHandler& particles, double halfTimeStep,
+                                                       double timeStep, bool rotation, const Vec3& gravity,
+                                                       std::size_t begin, std::size_t end,
+                                                       const Vec3* reference = nullptr);
+
 /// Where one step's force loop ends and the next step's begins, for the particles [begin, end)
 /// in one loop on the calling thread: this step's second half kick (kickParticleRange), the next
 /// step's first half kick and drift (kickAndDriftParticleRange without a reference), and the next

@@ -360,6 +360,9 @@ DisplacementCheck InteractionHandler::moveAndUpdateLists(ParticleHandler& partic
     const DisplacementCheck moved =
         measured ? move(0, particles.size(), positionsAtLastBuild(particles.size())) : *movedAhead_;
     movedAhead_.reset();
+    if (measured && moveStartsForces_) {
+        gravitySetAhead_ = true; // the move set m g (a renumbering below carries it along)
+    }
     if (moved.nonFinite) {
         throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
     }

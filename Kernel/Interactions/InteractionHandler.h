@@ -142,6 +142,12 @@ public:
     using ParticleRangeMove =
         std::function<DisplacementCheck(std::size_t begin, std::size_t end, const Vec3* reference)>;
 
+    /// Declares that the moves given to moveAndComputeForces and moveAndComputeForcesForSteps also
+    /// set their range's force to m g and its torque to zero once the kick has used them
+    /// (kickDriftAndStartForcesParticleRange; DPMBase's move does): the force loops then skip their
+    /// own pass that sets them. Off by default, for moves that only kick and drift.
+    void setMoveStartsForces(bool startsForces) { moveStartsForces_ = startsForces; }
+
     /// A time step's particle work, in one parallel region when there are several threads (one
     /// region instead of two saves a start and an end of a thread team, about 3 us of a 100 us
     /// step here): `move` on each thread's range of this step; once all have moved, renumbering
@@ -318,6 +324,7 @@ private:
         unsigned parity = 0;
         bool measure = false;
         bool movedAhead = false;
+        bool forcesStarted = false; ///< the step's m g is set already (moved ahead, or by its move)
         const ParticleRangeMove* kickAndMoveAhead = nullptr;
     };
     template <bool Friction>
@@ -427,9 +434,11 @@ private:
     std::vector<StoredSpring> pendingWallSprings_;
     /// How far the particles moved in the next step's move, done ahead by the last force loop.
     std::optional<DisplacementCheck> movedAhead_;
-    /// The last force loop, moving ahead, also set every particle's force to m g and its torque to
-    /// zero for the next step (computeForcesInChunks).
+    /// Every particle's force is m g and its torque zero for the next force loop already: set by
+    /// the last force loop, moving ahead (computeForcesInChunks), or by this step's move
+    /// (setMoveStartsForces).
     bool gravitySetAhead_ = false;
+    bool moveStartsForces_ = false;   ///< see setMoveStartsForces
     bool pairedSteps_ = true;         ///< see setPairedSteps
     std::size_t pairedStepCount_ = 0; ///< see pairedStepCount
     double pairedSpeedFactor_ = 16.0; ///< see setPairedStepsMargin

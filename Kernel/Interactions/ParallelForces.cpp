@@ -164,6 +164,7 @@ void InteractionHandler::computeForcesInParallel(
                 ends.parity = static_cast<unsigned>(k % 2);
                 ends.measure = done == 0 && k == 0;
                 ends.movedAhead = kickAndMoveAhead != nullptr && k > 0;
+                ends.forcesStarted = ends.movedAhead || (move != nullptr && moveStartsForces_);
                 ends.kickAndMoveAhead = k + 1 < jobSteps ? kickAndMoveAhead : nullptr;
                 if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,
                                             move, afterForces, threadTeam, team, ends)) {
@@ -427,11 +428,11 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         };
         // In chunks, as on one thread (InteractionHandler.cpp): a chunk's rows, then its wall
         // contacts and its kick. The rows from incomingEnd on get gravity just ahead of the rows
-        // that can reach them (partners in later ranges are buffered, not added here); moved
-        // ahead, the last step's loop set every particle's m g and zero torque already
-        // (kickAndStartNextStepParticleRange), and this step adds to those.
+        // that can reach them (partners in later ranges are buffered, not added here), unless
+        // every particle's m g and zero torque are set already: by the last step's loop, moving
+        // ahead (kickAndStartNextStepParticleRange), or by this step's move (setMoveStartsForces).
         block.count = 0;
-        std::int64_t withGravity = ends.movedAhead ? end : incomingEnd;
+        std::int64_t withGravity = ends.forcesStarted ? end : incomingEnd;
         for (std::int64_t chunkBegin = begin; chunkBegin < end; chunkBegin += forceChunk_) {
             const std::int64_t chunkEnd = std::min<std::int64_t>(end, chunkBegin + forceChunk_);
             for (const std::int64_t reached = std::min(end, chunkEnd + reach); withGravity < reached;
