@@ -1,0 +1,202 @@
+#!/usr/bin/env python3
+"""Measures the Performance issue's targets in one sitting and prints one table.
+
+    python3 Tests/Benchmarks/check-performance-targets.py [--rounds 4] [--lammps] [--scaling]
+
+Needs the release build (`cmake --preset release && cmake --build --preset release`). Runs in
+build/performance-targets (WORK=... for another folder), where the first run pours and settles the
+paper's bed (about 150 s) and later runs read it. Each target is measured in rounds that alternate
+the variants compared, so that the machine's drift falls on both; the table gives the median and
+the range over the rounds, and a target counts as met in a round when that round's figure meets
+it. Everything the benchmarks print goes to a log next to the table.
+
+Default (about 5 minutes on the 2-core machine): one thread (core 0), two threads against one,
+the moving wall against the settled bed (core 0), and the thread-independence tests.
+--lammps adds the LAMMPS comparison (Tests/Benchmarks/lammps; installs Debian's lammps if missing;
+about 3 minutes); --scaling adds the scaling benchmark from 1e3 to 1e6 grains on one and two
+threads (flat cost and memory; about 10 minutes, 1.2 GB). Exit code 1 if a target is missed in
+the median of its rounds, 2 on bad usage or a failed benchmark.
+"""
+
+import argparse
+import datetime
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+BENCHMARKS = os.path.join(ROOT, "build", "release", "Tests", "Benchmarks")
+SETTLED = os.path.join(BENCHMARKS, "settled-bed-benchmark")
+SCALING = os.path.join(BENCHMARKS, "scaling-benchmark")
+LAMMPS_SCRIPT = os.path.join(ROOT, "Tests", "Benchmarks", "lammps", "run-lammps-comparison.sh")
+SCALING_SIZES = "0,1,3,10,32,100,316"  # bed copies: 1000 to 1.0e6 grains
+
+
+class Sitting:
+    """Runs the benchmarks in the work folder and keeps everything they print in a log."""
+
+    def __init__(self, work, log_path):
+        self.work = work
+        self.log = open(log_path, "w", encoding="utf-8")
+
+    def run(self, command, pin_core=None, env=None):
+        if pin_core is not None and shutil.which("taskset"):
+            command = ["taskset", "-c", str(pin_core)] + command
+        stamp = datetime.datetime.now().strftime("%H:%M:%S")
+        self.log.write(f"### {stamp} {' '.join(command)}\n")
+        self.log.flush()
+        result = subprocess.run(command, cwd=self.work, capture_output=True, text=True,
+                                env=dict(os.environ, **(env or {})))
+        self.log.write(result.stdout + result.stderr)
+        self.log.flush()
+        if result.returncode != 0:
+            sys.exit(f"error: {' '.join(command)} failed (exit code {result.returncode}); see {self.log.name}")
+        return result.stdout
+
+
+def variant_medians(output):
+    """The median of each --compare variant of a settled-bed-benchmark run."""
+    return {m.group(1): float(m.group(2)) for m in re.finditer(r"^(\S+): median (\S+) \(", output, re.M)}
+
+
+def last_rate(output):
+    """The final `particle-timesteps/s: X` line of a settled-bed-benchmark run."""
+    return float(re.findall(r"^particle-timesteps/s: (\S+)", output, re.M)[-1])
+
+
+class Target:
+    """One line of the table: a figure per round and the bound it must meet."""
+
+    def __init__(self, name, bound, at_least=True, unit=""):
+        self.name, self.bound, self.at_least, self.unit = name, bound, at_least, unit
+        self.values = []
+
+    def meets(self, value):
+        return value >= self.bound if self.at_least else value < self.bound
+
+    def row(self):
+        if not self.values:
+            return f"| {self.name} | not measured | | |"
+        median = statistics.median(self.values)
+        met = sum(self.meets(v) for v in self.values)
+        rounds = len(self.values)
+        if met == rounds:
+            status = "met"
+        elif self.meets(median):
+            status = f"met in the median ({met} of {rounds} rounds)"
+        else:
+            status = f"**missed** ({met} of {rounds} rounds)"
+        relation = ">=" if self.at_least else "<"
+        figures = ", ".join(f"{v:.4g}" for v in self.values)
+        return (f"| {self.name} ({relation} {self.bound:g}{self.unit}) | {median:.4g}{self.unit} | "
+                f"{min(self.values):.4g}-{max(self.values):.4g} ({figures}) | {status} |")
+
+    def missed(self):
+        return bool(self.values) and not self.meets(statistics.median(self.values))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--rounds", type=int, default=4, help="rounds per target (default 4)")
+    parser.add_argument("--lammps", action="store_true", help="also compare with LAMMPS")
+    parser.add_argument("--scaling", action="store_true", help="also run the scaling benchmark (1e3-1e6 grains)")
+    args = parser.parse_args()
+    if args.rounds < 1:
+        parser.error("--rounds must be at least 1")
+    for binary in (SETTLED, SCALING):
+        if not os.access(binary, os.X_OK):
+            sys.exit(f"error: {binary} not found; build first: cmake --preset release && cmake --build --preset release")
+
+    work = os.environ.get("WORK", os.path.join(ROOT, "build", "performance-targets"))
+    os.makedirs(work, exist_ok=True)
+    started = datetime.datetime.now()
+    stamp = started.strftime("%Y-%m-%d-%H%M%S")
+    sitting = Sitting(work, os.path.join(work, f"targets-{stamp}.log"))
+    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip() or "unknown"
+
+    one_thread = Target("one thread, single steps [particle-timesteps/s]", 2e7)
+    one_thread_quiet = Target("one thread, quiet steps [particle-timesteps/s]", 2e7)
+    two_threads = Target("two threads / one, single steps", 1.7)
+    two_threads_quiet = Target("two threads / one, quiet steps", 1.7)
+    moving_wall = Target("moving wall / settled bed (within 20 %)", 0.8)
+    lammps = Target("JanssenDPM / LAMMPS, one core", 2.0)
+    flat = {t: Target(f"flat cost, {t} thread{'s' if t > 1 else ''}: largest / smallest", 1.3, at_least=False)
+            for t in (1, 2)}
+    memory = {t: Target(f"memory, {t} thread{'s' if t > 1 else ''}, largest over the sizes", 1024, at_least=False,
+                        unit=" B/particle") for t in (1, 2)}
+
+    # The first run settles the bed if the folder has none yet.
+    print(f"measuring in {work} (log: {sitting.log.name})", flush=True)
+    sitting.run([SETTLED, "--steps", "10", "--repeats", "1"])
+
+    for r in range(args.rounds):
+        print(f"round {r + 1} of {args.rounds}: one thread, two threads, moving wall", flush=True)
+        medians = variant_medians(sitting.run(
+            [SETTLED, "--compare", "threads1,threads1+quiet", "--steps", "3000", "--repeats", "6"], pin_core=0))
+        one_thread.values.append(medians["threads1"])
+        one_thread_quiet.values.append(medians["threads1+quiet"])
+
+        medians = variant_medians(sitting.run(
+            [SETTLED, "--compare", "threads1,threads2,threads1+quiet,threads2+quiet", "--steps", "3000",
+             "--repeats", "8"]))
+        two_threads.values.append(medians["threads2"] / medians["threads1"])
+        two_threads_quiet.values.append(medians["threads2+quiet"] / medians["threads1+quiet"])
+
+        settled = last_rate(sitting.run([SETTLED, "--steps", "3000", "--repeats", "4"], pin_core=0))
+        moving = last_rate(sitting.run([SETTLED, "--steps", "3000", "--repeats", "4", "--wall-velocity", "0.1"],
+                                       pin_core=0))
+        moving_wall.values.append(moving / settled)
+
+    if args.lammps:
+        print("LAMMPS comparison", flush=True)
+        output = sitting.run(["bash", LAMMPS_SCRIPT, "6000", str(args.rounds)], env={"WORK": work, "CPU": "0"})
+        lammps.values = [float(x) for x in re.findall(r"ratio (\S+)$", output, re.M)]
+
+    if args.scaling:
+        for threads in (1, 2):
+            print(f"scaling, {threads} thread(s)", flush=True)
+            output = sitting.run([SCALING, "--copies", SCALING_SIZES, "--steps", "100", "--repeats", "3",
+                                  "--sort-interval", "100000", "--interleave", "--threads", str(threads)],
+                                 pin_core=0 if threads == 1 else None)
+            flat[threads].values = [float(re.search(r"largest / smallest (\S+)\)", output).group(1))]
+            rows = re.findall(r"^\s+(\d+)\s+\S+\s+\S+\s+\S+\s+\S+\s+(\d+)\s", output, re.M)
+            memory[threads].values = [max(float(b) for _, b in rows)]
+
+    print("thread-independence tests", flush=True)
+    tests = subprocess.run(["ctest", "--test-dir", os.path.join(ROOT, "build", "release"), "-R",
+                            "ThreadIndependence|QuietSteps", "--output-on-failure"], capture_output=True, text=True)
+    sitting.log.write(tests.stdout + tests.stderr)
+    summary = re.search(r"(\d+)% tests passed, (\d+) tests failed out of (\d+)", tests.stdout)
+    independent = tests.returncode == 0 and summary is not None and int(summary.group(3)) > 0
+
+    targets = [one_thread, one_thread_quiet, two_threads, two_threads_quiet, moving_wall]
+    if args.lammps:
+        targets.append(lammps)
+    if args.scaling:
+        targets += [flat[1], flat[2], memory[1], memory[2]]
+    lines = [
+        f"# Performance targets, {started:%Y-%m-%d %H:%M}-{datetime.datetime.now():%H:%M}, commit {commit}, "
+        f"{os.cpu_count()} cores, {args.rounds} rounds",
+        "",
+        "| target | median | range (each round) | status |",
+        "| --- | --- | --- | --- |",
+    ]
+    lines += [t.row() for t in targets]
+    lines.append(f"| results independent of the thread count (bitwise; `ctest -R \"ThreadIndependence|QuietSteps\"`) | "
+                 f"{summary.group(0) if summary else 'no tests ran'} | | {'met' if independent else '**missed**'} |")
+    table = "\n".join(lines) + "\n"
+    print()
+    print(table)
+    with open(os.path.join(work, f"targets-{stamp}.md"), "w", encoding="utf-8") as out:
+        out.write(table)
+    sitting.log.write(table)
+    print(f"table: {os.path.join(work, f'targets-{stamp}.md')}")
+    return 1 if any(t.missed() for t in targets) or not independent else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
