@@ -4,8 +4,12 @@
 /// into one box K times as wide, with the same depth and height (so the same depth-to-diameter
 /// ratio), and walls only around the whole: N = 3183 K, from K = 1 to 316 (1e6 particles). The
 /// smallest case, N = 1000, is the lowest 1000 grains of one bed. For each N it prints the
-/// particle-timesteps per second (median of the repeats) and the memory per particle (the growth
-/// of the peak resident set while building and running that case, over N).
+/// particle-timesteps per second (median of the repeats) and the memory per particle: the growth
+/// of the peak resident set while building and running that case, over N, and (last column) the
+/// growth of the heap in use over the same span. The peak hides a case whose memory fits under an
+/// earlier peak (reading the bed's restart file makes one of about 1.6 MB, so the 1000-grain case
+/// shows 0 or too little); the heap in use counts every byte allocated for the case, whether its
+/// pages were touched or not (an upper bound for the heap's part of the resident set).
 ///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
 ///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
@@ -41,6 +45,9 @@
 #include <boost/program_options.hpp>
 
 #include <sys/resource.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -56,6 +63,16 @@ namespace po = boost::program_options;
 using namespace janssen;
 
 namespace {
+
+/// The bytes the heap holds in use now (all arenas, mmap'ed blocks included; 0 without glibc).
+double heapInUseBytes() {
+#if defined(__GLIBC__)
+    const struct mallinfo2 info = mallinfo2();
+    return static_cast<double>(info.uordblks + info.hblkhd);
+#else
+    return 0.0;
+#endif
+}
 
 /// The peak resident set size of this process [bytes].
 double peakResidentBytes() {
@@ -154,6 +171,7 @@ struct SizeCase {
     std::vector<std::unique_ptr<TiledBed>> beds; ///< one tiled bed, or K separate ones
     double n = 0.0;                              ///< particles, over all beds
     double bytesPerParticle = 0.0;               ///< growth of the peak resident set over n
+    double heapBytesPerParticle = 0.0;           ///< growth of the heap in use over n
     std::size_t rebuildsBefore = 0;              ///< list rebuilds before the timed steps
     std::size_t pairedBefore = 0;                ///< pairs of paired steps before the timed steps
     double timedSteps = 0.0;                     ///< steps of each bed in the timed repeats
@@ -270,11 +288,12 @@ void printSize(const SizeCase& size) {
     const PairLoop loop = size.beds.front()->interactions().pairLoopInUse();
     const double pairedShare = 2.0 * static_cast<double>(size.paired() - size.pairedBefore) /
                                (size.timedSteps * static_cast<double>(size.beds.size()));
-    std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu %12s %7.2f\n", n, middle,
-                *std::min_element(size.rates.begin(), size.rates.end()),
+    std::printf("%10.0f %14.4g %12.4g %12.4g %14.2f %10.0f %12.3f %12.3g %10.3f %9zu %12s %7.2f %9.0f\n", n,
+                middle, *std::min_element(size.rates.begin(), size.rates.end()),
                 *std::max_element(size.rates.begin(), size.rates.end()), 1e9 / middle, size.bytesPerParticle,
                 contacts / n, kineticEnergy / n, listPairs / n, size.rebuilds() - size.rebuildsBefore,
-                loop == PairLoop::branchFree ? "branch-free" : "rows", pairedShare);
+                loop == PairLoop::branchFree ? "branch-free" : "rows", pairedShare,
+                size.heapBytesPerParticle);
 }
 
 /// Each size's cost relative to its round's median over the sizes (median over the rounds), and
@@ -358,19 +377,21 @@ int main(int argc, char** argv) {
             {{"quiet", Stepping::quiet}, {"unpaired", Stepping::quiet}, {"single", Stepping::single}});
         settings.pairedSteps = steppingName != "unpaired";
         const RestartData bed = readRestartFile(bedFile);
-        // The last six columns tell how much of the bed is at rest and what the force loop walks:
-        // contacts per particle (pair and wall contacts after the timed steps), the mean kinetic
-        // energy per particle, the neighbour-list pairs per particle, the list rebuilds during
-        // the timed steps, the pair loop of the last step (of the first bed) and the share of
-        // the timed steps that were paired.
-        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s %12s %7s\n", "N", "pts/s median", "min",
-                    "max", "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds",
-                    "pair loop", "paired");
+        // Columns seven to twelve tell how much of the bed is at rest and what the force loop
+        // walks: contacts per particle (pair and wall contacts after the timed steps), the mean
+        // kinetic energy per particle, the neighbour-list pairs per particle, the list rebuilds
+        // during the timed steps, the pair loop of the last step (of the first bed) and the share
+        // of the timed steps that were paired; the last is the heap's growth per particle.
+        std::printf("%10s %14s %12s %12s %14s %10s %12s %12s %10s %9s %12s %7s %9s\n", "N", "pts/s median",
+                    "min", "max", "ns/pts", "B/particle", "contacts/p", "E_kin/p [J]", "list/p", "rebuilds",
+                    "pair loop", "paired", "heap B/p");
         const std::vector<std::size_t> sizes = parseCommaList(copiesText);
         if (!interleave) {
             for (std::size_t copies : sizes) {
                 const double memoryBefore = peakResidentBytes();
+                const double heapBefore = heapInUseBytes();
                 SizeCase size = prepareSize(bed, copies, settings, layout);
+                size.heapBytesPerParticle = (heapInUseBytes() - heapBefore) / size.n;
                 for (std::size_t r = 0; r < repeats; ++r) {
                     timeRepeat(size, steps, stepping);
                 }
@@ -384,7 +405,9 @@ int main(int argc, char** argv) {
         std::vector<SizeCase> all;
         for (std::size_t copies : sizes) {
             const double memoryBefore = peakResidentBytes();
+            const double heapBefore = heapInUseBytes();
             all.push_back(prepareSize(bed, copies, settings, layout));
+            all.back().heapBytesPerParticle = (heapInUseBytes() - heapBefore) / all.back().n;
             all.back().bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / all.back().n;
         }
         for (std::size_t r = 0; r < repeats; ++r) {

@@ -126,7 +126,8 @@ def main():
     lammps = Target("JanssenDPM / LAMMPS, one core", 2.0)
     flat = {t: Target(f"flat cost, {t} thread{'s' if t > 1 else ''}: largest / smallest", 1.3, at_least=False)
             for t in (1, 2)}
-    memory = {t: Target(f"memory, {t} thread{'s' if t > 1 else ''}, largest over the sizes", 1024, at_least=False,
+    memory = {t: Target(f"memory, {t} thread{'s' if t > 1 else ''}, largest over the sizes (peak RSS or heap growth)",
+                        1024, at_least=False,
                         unit=" B/particle") for t in (1, 2)}
 
     # The first run settles the bed if the folder has none yet.
@@ -163,8 +164,11 @@ def main():
                                   "--sort-interval", "100000", "--interleave", "--threads", str(threads)],
                                  pin_core=0 if threads == 1 else None)
             flat[threads].values = [float(re.search(r"largest / smallest (\S+)\)", output).group(1))]
-            rows = re.findall(r"^\s+(\d+)\s+\S+\s+\S+\s+\S+\s+\S+\s+(\d+)\s", output, re.M)
-            memory[threads].values = [max(float(b) for _, b in rows)]
+            # Per size the larger of the peak resident set's growth (column 6) and the heap's
+            # (the last column), which the peak misses for beds smaller than an earlier peak.
+            rows = [line.split() for line in output.splitlines() if re.match(r"^\s+\d+\s+\S+\s", line)]
+            rows = [fields for fields in rows if len(fields) == 13]
+            memory[threads].values = [max(max(float(f[5]), float(f[12])) for f in rows)]
 
     print("thread-independence tests", flush=True)
     tests = subprocess.run(["ctest", "--test-dir", os.path.join(ROOT, "build", "release"), "-R",
