@@ -62,6 +62,17 @@ def variant_medians(output):
     return {m.group(1): float(m.group(2)) for m in re.finditer(r"^(\S+): median (\S+) \(", output, re.M)}
 
 
+def scaling_figures(output):
+    """The flatness (largest / smallest relative cost) of an interleaved scaling-benchmark run, and
+    its largest memory per particle over the sizes: per size the larger of the peak resident
+    set's growth (column 6) and the heap's (the last column), which the peak misses for beds
+    smaller than an earlier peak."""
+    flatness = float(re.search(r"largest / smallest (\S+)\)", output).group(1))
+    rows = [line.split() for line in output.splitlines() if re.match(r"^\s+\d+\s+\S+\s", line)]
+    rows = [fields for fields in rows if len(fields) == 13]
+    return flatness, max(max(float(f[5]), float(f[12])) for f in rows)
+
+
 def last_rate(output):
     """The final `particle-timesteps/s: X` line of a settled-bed-benchmark run."""
     return float(re.findall(r"^particle-timesteps/s: (\S+)", output, re.M)[-1])
@@ -163,12 +174,9 @@ def main():
             output = sitting.run([SCALING, "--copies", SCALING_SIZES, "--steps", "100", "--repeats", "3",
                                   "--sort-interval", "100000", "--interleave", "--threads", str(threads)],
                                  pin_core=0 if threads == 1 else None)
-            flat[threads].values = [float(re.search(r"largest / smallest (\S+)\)", output).group(1))]
-            # Per size the larger of the peak resident set's growth (column 6) and the heap's
-            # (the last column), which the peak misses for beds smaller than an earlier peak.
-            rows = [line.split() for line in output.splitlines() if re.match(r"^\s+\d+\s+\S+\s", line)]
-            rows = [fields for fields in rows if len(fields) == 13]
-            memory[threads].values = [max(max(float(f[5]), float(f[12])) for f in rows)]
+            flatness, bytes_per_particle = scaling_figures(output)
+            flat[threads].values = [flatness]
+            memory[threads].values = [bytes_per_particle]
 
     print("thread-independence tests", flush=True)
     tests = subprocess.run(["ctest", "--test-dir", os.path.join(ROOT, "build", "release"), "-R",
