@@ -188,7 +188,6 @@ void DPMBase::initialize() {
         throw std::invalid_argument(message.str());
     }
     rotation_ = species_.anyFriction();
-    interactions_.setMoveStartsForces(true); // particleMove() sets each step's m g
     interactions_.rebuild(particles_, walls_);
     interactions_.computeForces(particles_, walls_, species_, gravity_, timeStep_);
     initialized_ = true;
@@ -205,7 +204,6 @@ void DPMBase::resumeWithoutForceEvaluation(double timeStep) {
     }
     timeStep_ = timeStep;
     rotation_ = species_.anyFriction();
-    interactions_.setMoveStartsForces(true); // particleMove() sets each step's m g
     interactions_.rebuild(particles_, walls_);
     initialized_ = true;
 }

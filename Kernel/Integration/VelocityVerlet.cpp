@@ -259,6 +259,7 @@ DisplacementCheck kickDriftAndStartForcesParticleRange(ParticleHandler& particle
                   particles.torque.begin() + static_cast<std::ptrdiff_t>(end), Vec3::Zero());
     }
     moved.nonFinite = !(sumSquared < 1e300);
+    moved.forcesStarted = true;
     return moved;
 }
 

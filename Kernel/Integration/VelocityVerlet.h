@@ -27,8 +27,8 @@ DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double h
                                             const Vec3* reference = nullptr);
 
 /// kickAndDriftParticleRange, and then the step's force and torque set to m g and zero, ready for
-/// its contacts (the force loop need not set them; InteractionHandler::setMoveStartsForces). The
-/// same operations as those passes in turn, so the same bits.
+/// its contacts; the result says so (forcesStarted), and the force loops then skip their own pass
+/// that sets them. The same operations as those passes in turn, so the same bits.
 DisplacementCheck kickDriftAndStartForcesParticleRange(ParticleHandler& particles, double halfTimeStep,
                                                        double timeStep, bool rotation, const Vec3& gravity,
                                                        std::size_t begin, std::size_t end,

@@ -43,8 +43,12 @@ struct DisplacementCheck {
     double maxSquared = 0.0;      ///< the largest |x - x_reference|^2 [m^2], if measured
     double maxSpeedSquared = 0.0; ///< the largest |v|^2 of the drift [m^2/s^2], if not measured
     bool nonFinite = false;       ///< some velocity or measured position is NaN or infinite
+    /// The move also set its range's force to m g and its torque to zero, once its kick had used
+    /// them (kickDriftAndStartForcesParticleRange): the force loop need not set them.
+    bool forcesStarted = false;
 
-    /// Takes in another range's check: the larger values, and non-finite if either is.
+    /// Takes in another range's check: the larger values, and non-finite if either is (the
+    /// ranges' forcesStarted is left as it is: the callers combine that themselves).
     void include(const DisplacementCheck& other) {
         maxSquared = std::max(maxSquared, other.maxSquared);
         maxSpeedSquared = std::max(maxSpeedSquared, other.maxSpeedSquared);

@@ -360,7 +360,7 @@ DisplacementCheck InteractionHandler::moveAndUpdateLists(ParticleHandler& partic
     const DisplacementCheck moved =
         measured ? move(0, particles.size(), positionsAtLastBuild(particles.size())) : *movedAhead_;
     movedAhead_.reset();
-    if (measured && moveStartsForces_) {
+    if (measured && moved.forcesStarted) {
         gravitySetAhead_ = true; // the move set m g (a renumbering below carries it along)
     }
     if (moved.nonFinite) {

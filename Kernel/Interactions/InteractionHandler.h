@@ -138,15 +138,11 @@ public:
     /// What the time loop does to a range [begin, end) of particles before the forces (the first
     /// half kick and the drift); it returns how far they moved from `reference` if that is not
     /// null (the handler passes positionsAtLastBuild() when it wants them measured), else their
-    /// largest speed.
+    /// largest speed. A move that also sets its range's force to m g and its torque to zero says
+    /// so in the result (DisplacementCheck::forcesStarted; DPMBase's move does), and the force
+    /// loops then skip their own pass that sets them.
     using ParticleRangeMove =
         std::function<DisplacementCheck(std::size_t begin, std::size_t end, const Vec3* reference)>;
-
-    /// Declares that the moves given to moveAndComputeForces and moveAndComputeForcesForSteps also
-    /// set their range's force to m g and its torque to zero once the kick has used them
-    /// (kickDriftAndStartForcesParticleRange; DPMBase's move does): the force loops then skip their
-    /// own pass that sets them. Off by default, for moves that only kick and drift.
-    void setMoveStartsForces(bool startsForces) { moveStartsForces_ = startsForces; }
 
     /// A time step's particle work, in one parallel region when there are several threads (one
     /// region instead of two saves a start and an end of a thread team, about 3 us of a 100 us
@@ -436,9 +432,8 @@ private:
     std::optional<DisplacementCheck> movedAhead_;
     /// Every particle's force is m g and its torque zero for the next force loop already: set by
     /// the last force loop, moving ahead (computeForcesInChunks), or by this step's move
-    /// (setMoveStartsForces).
+    /// (DisplacementCheck::forcesStarted).
     bool gravitySetAhead_ = false;
-    bool moveStartsForces_ = false;   ///< see setMoveStartsForces
     bool pairedSteps_ = true;         ///< see setPairedSteps
     std::size_t pairedStepCount_ = 0; ///< see pairedStepCount
     double pairedSpeedFactor_ = 16.0; ///< see setPairedStepsMargin

@@ -164,7 +164,6 @@ void InteractionHandler::computeForcesInParallel(
                 ends.parity = static_cast<unsigned>(k % 2);
                 ends.measure = done == 0 && k == 0;
                 ends.movedAhead = kickAndMoveAhead != nullptr && k > 0;
-                ends.forcesStarted = ends.movedAhead || (move != nullptr && moveStartsForces_);
                 ends.kickAndMoveAhead = k + 1 < jobSteps ? kickAndMoveAhead : nullptr;
                 if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,
                                             move, afterForces, threadTeam, team, ends)) {
@@ -266,8 +265,18 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
             ++displacementMeasurements_;
         }
     }
+    // Every particle's m g is set already if the last step moved ahead, or if every range's move
+    // set it (a renumbering may have carried particles from one range to another).
+    ThreadStepEnds stepEnds = ends;
+    stepEnds.forcesStarted = ends.movedAhead;
+    if (move != nullptr && !ends.movedAhead) {
+        stepEnds.forcesStarted =
+            std::all_of(scratch_.begin(), scratch_.end(),
+                        [parity](const ForceScratch& s) { return s.moved[parity].forcesStarted; });
+    }
     try {
-        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces, ends);
+        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces,
+                                       stepEnds);
     } catch (...) {
         scratch_[team].failure = std::current_exception(); // seen by all at the next barrier
     }
@@ -430,7 +439,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         // contacts and its kick. The rows from incomingEnd on get gravity just ahead of the rows
         // that can reach them (partners in later ranges are buffered, not added here), unless
         // every particle's m g and zero torque are set already: by the last step's loop, moving
-        // ahead (kickAndStartNextStepParticleRange), or by this step's move (setMoveStartsForces).
+        // ahead (kickAndStartNextStepParticleRange), or by this step's moves
+        // (DisplacementCheck::forcesStarted).
         block.count = 0;
         std::int64_t withGravity = ends.forcesStarted ? end : incomingEnd;
         for (std::int64_t chunkBegin = begin; chunkBegin < end; chunkBegin += forceChunk_) {

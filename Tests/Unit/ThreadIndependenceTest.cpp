@@ -463,6 +463,39 @@ TEST(QuietSteps, ASecondStepWhoseListsWentStaleStopsTheRunInsteadOfMissingContac
     EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(std::nan(""), 0.0), std::invalid_argument);
 }
 
+TEST(QuietSteps, AMoveThatLeavesTheForcesAloneGetsTheLoopsMG) {
+    // DPMBase's move sets each step's m g and says so (DisplacementCheck::forcesStarted), and the
+    // force loops then skip their own pass. A move that does not say so must find m g set by the
+    // loops, also on a handler that DPMBase's steps used before. Frictionless, so that two
+    // evaluations of the same positions give the same bits.
+    for (const unsigned threads : {1U, 2U}) {
+        Pour pour(threads, 0, false);
+        pour.initialize();
+        for (int step = 0; step < 20; ++step) {
+            pour.timeStep();
+        }
+        ParticleHandler& particles = pour.particles();
+        InteractionHandler& handler = pour.interactions();
+        const auto poison = [&] {
+            std::fill(particles.force.begin(), particles.force.end(), Vec3::Constant(1e30));
+            std::fill(particles.torque.begin(), particles.torque.end(), Vec3::Constant(1e30));
+        };
+        poison();
+        handler.computeForces(particles, pour.walls(), pour.species(), pour.gravity(), 1e-5);
+        const CacheLineArray<Vec3> expectedForce = particles.force;
+        const CacheLineArray<Vec3> expectedTorque = particles.torque;
+        poison();
+        const InteractionHandler::ParticleRangeMove standStill = [](std::size_t, std::size_t, const Vec3*) {
+            return DisplacementCheck{};
+        };
+        handler.moveAndComputeForces(particles, pour.walls(), pour.species(), pour.gravity(), 1e-5, false,
+                                     standStill, {});
+        EXPECT_TRUE(sameBits(expectedForce, particles.force)) << threads << " thread(s)";
+        EXPECT_TRUE(sameBits(expectedTorque, particles.torque)) << threads << " thread(s)";
+        EXPECT_LT(particles.force.front().norm(), 1.0); // not the poison
+    }
+}
+
 TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
     // The contract of moveAndComputeForces(..., kickAndMoveAhead): the force loop applies
     // kickAndMoveAhead, in place of the kick, to ranges that cover every particle once; the next

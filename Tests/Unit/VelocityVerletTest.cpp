@@ -1,7 +1,7 @@
 // The fused passes of the time loop (Kernel/Integration/VelocityVerlet.h) must give the bits of
 // the passes they replace: kickDriftAndStartForcesParticleRange is kickAndDriftParticleRange
 // followed by setting the range's force to m g and its torque to zero (the force loops then skip
-// that pass; InteractionHandler::setMoveStartsForces).
+// that pass, as the result's forcesStarted tells them).
 
 #include "Integration/VelocityVerlet.h"
 #include "Math/RandomGenerator.h"
@@ -68,6 +68,8 @@ TEST(VelocityVerlet, MoveThatStartsTheForcesGivesTheBitsOfTheMoveAndThenMG) {
             EXPECT_EQ(plainMoved.maxSquared, fusedMoved.maxSquared);
             EXPECT_EQ(plainMoved.maxSpeedSquared, fusedMoved.maxSpeedSquared);
             EXPECT_EQ(plainMoved.nonFinite, fusedMoved.nonFinite);
+            EXPECT_TRUE(fusedMoved.forcesStarted); // what lets the force loop skip its m g pass
+            EXPECT_FALSE(plainMoved.forcesStarted);
             // The kick used the old forces: the velocities changed by them, not by m g.
             ParticleHandler kickedByGravity = randomParticles(64);
             for (std::size_t i = begin; i < end; ++i) {
