@@ -301,6 +301,7 @@ void InteractionHandler::computeForces(ParticleHandler& particles, WallHandler& 
         computeForcesOnThreads(particles, walls, species, gravity, timeStep, false, nullptr, afterForces);
         return;
     }
+    gravitySetAhead_ = false; // no move came first: this loop sets m g itself
     const PairLoopTiming timing = startPairLoop();
     computeForcesOnOneThread(particles, walls, species, gravity, timeStep, afterForces, nullptr);
     finishPairLoop(timing);
@@ -360,11 +361,11 @@ DisplacementCheck InteractionHandler::moveAndUpdateLists(ParticleHandler& partic
     const DisplacementCheck moved =
         measured ? move(0, particles.size(), positionsAtLastBuild(particles.size())) : *movedAhead_;
     movedAhead_.reset();
-    if (measured && moved.forcesStarted) {
-        gravitySetAhead_ = true; // the move set m g (a renumbering below carries it along)
-    }
     if (moved.nonFinite) {
         throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
+    }
+    if (measured && moved.forcesStarted) {
+        gravitySetAhead_ = true; // the move set m g (a renumbering below carries it along)
     }
     DisplacementBound& bound = scratch_.front().displacementBound;
     double maxDisplacementSquared = displacementToDecideOn(bound, moved, measured, timeStep);
