@@ -17,17 +17,20 @@ import numpy as np  # noqa: E402
 
 
 def read_table(path):
-    """The columns N, median, min, max (particle-timesteps per second) and bytes per particle."""
-    rows = []
+    """The columns N, median, min, max (particle-timesteps per second), the resident bytes per
+    particle and, from tables that have it (the last of 13 columns), the heap's bytes per particle
+    (else None)."""
+    rows, heap = [], []
     with open(path) as stream:
         for line in stream:
             fields = line.split()
             if len(fields) >= 6 and fields[0].replace(".", "").isdigit():
                 rows.append([float(f) for f in fields[:6]])
+                heap.append(float(fields[12]) if len(fields) == 13 else None)
     if not rows:
         sys.exit(f"error: '{path}' holds no scaling-benchmark rows")
     n, median, low, high, _, memory = np.array(rows).T
-    return n, median, low, high, memory
+    return n, median, low, high, memory, (np.array(heap) if None not in heap else None)
 
 
 def main():
@@ -41,14 +44,17 @@ def main():
         sys.exit(f"error: {len(args.tables)} tables but {len(labels)} labels")
     figure, (cost, space) = plt.subplots(1, 2, figsize=(10, 4))
     for table, label in zip(args.tables, labels):
-        n, median, low, high, memory = read_table(table)
+        n, median, low, high, memory, heap = read_table(table)
         line = cost.errorbar(n, 1e9 / median, yerr=[1e9 / median - 1e9 / high, 1e9 / low - 1e9 / median],
                              fmt="o-", capsize=3, label=label)
         color = line[0].get_color()
         middle = np.median(1e9 / median)
         cost.fill_between([n.min(), n.max()], 0.7 * middle, 1.3 * middle, color=color, alpha=0.12,
                           label=f"{label}: median +- 30 %")
-        space.plot(n, memory, "s-", color=color, label=label)
+        space.plot(n, memory, "s-", color=color, label=f"{label}: resident")
+        if heap is not None:
+            # The resident growth hides a bed that fits under an earlier peak; the heap does not.
+            space.plot(n, heap, "^--", color=color, label=f"{label}: heap")
     cost.set_xscale("log")
     cost.set_xlabel("number of particles N")
     cost.set_ylabel("wall-clock cost per particle-timestep [ns]")
