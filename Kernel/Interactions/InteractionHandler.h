@@ -88,6 +88,13 @@ public:
     void setThreadCount(unsigned threads) { threads_ = threads > 0 ? threads : 1; }
     /// The number of threads of the force loops.
     unsigned threadCount() const { return threads_; }
+    /// Lets the force loops' worker threads sleep at once until the next force evaluation,
+    /// instead of spinning and then yielding their cores for up to 2 ms (ThreadTeam::rest): for a
+    /// program that runs several simulations in turn, each with its own threads, or that knows a
+    /// long pause comes. The next evaluation pays for their wake-up unless wakeThreads() did.
+    void restThreads() { threadTeam_.rest(); }
+    /// Wakes resting worker threads now (an empty job), ahead of the next force evaluation.
+    void wakeThreads() { threadTeam_.wake(); }
     /// The particle ranges of the threads for the next force loop (ThreadRangeBalancer.h): thread t
     /// owns [ranges[t], ranges[t + 1]); moveAndComputeForces kicks and drifts by the same split.
     const std::vector<std::int64_t>& threadRanges(std::size_t particleCount) {

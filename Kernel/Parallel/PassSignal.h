@@ -43,8 +43,9 @@ public:
     /// Returns once the signal was raised for `pass` (or a later one). Spins first, as a step's
     /// waits are microseconds; after `spinSeconds` it also yields the core at each check (with
     /// more threads than free cores, the thread waited for may need this one to get there), and
-    /// after `yieldSeconds` it sleeps (a wait that long is not inside a step).
-    void waitFor(std::uint64_t pass) const {
+    /// after `yieldSeconds` it sleeps (a wait that long is not inside a step). If `sleepNow` is
+    /// given and becomes true, it sleeps at its next clock check (every 64 spins) instead.
+    void waitFor(std::uint64_t pass, const std::atomic<bool>* sleepNow = nullptr) const {
         if (pass_.load(std::memory_order_acquire) >= pass) {
             return;
         }
@@ -62,7 +63,7 @@ public:
                 continue;
             }
             waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (waited > yieldSeconds) {
+            if (waited > yieldSeconds || (sleepNow != nullptr && sleepNow->load(std::memory_order_relaxed))) {
                 sleepers_.fetch_add(1, std::memory_order_seq_cst);
                 for (std::uint64_t seen; (seen = pass_.load(std::memory_order_seq_cst)) < pass;) {
                     pass_.wait(seen, std::memory_order_seq_cst);

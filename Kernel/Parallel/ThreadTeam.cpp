@@ -23,6 +23,7 @@ ThreadTeam::~ThreadTeam() {
 void ThreadTeam::run(const std::function<void(unsigned member)>& job) {
     job_ = &job;
     const std::uint64_t number = ++jobsStarted_;
+    resting_.store(false, std::memory_order_relaxed);
     started_.raise(number);
     members_[0].failure = nullptr;
     try {
@@ -53,7 +54,7 @@ void ThreadTeam::barrier(unsigned member) {
 
 void ThreadTeam::workerLoop(unsigned member) {
     for (std::uint64_t number = 1;; ++number) {
-        started_.waitFor(number);
+        started_.waitFor(number, &resting_);
         if (stopping_) {
             return;
         }

@@ -16,6 +16,7 @@
 
 #include "Parallel/PassSignal.h"
 
+#include <atomic>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -46,6 +47,13 @@ public:
     /// Everything a member wrote before it is visible to all after it.
     void barrier(unsigned member);
 
+    /// Lets the workers sleep at once while they wait for the next job, instead of spinning and
+    /// then yielding their cores for up to PassSignal::yieldSeconds: for a caller that knows the
+    /// next job is far off, or that runs other thread teams meanwhile (a yielding worker of one
+    /// team slowed the next team's small jobs several times over on the 2-core test machine). The
+    /// next run() wakes them, and pays for it (70-200 us there).
+    void rest() { resting_.store(true, std::memory_order_relaxed); }
+
 private:
     /// What only one member writes, on a cache line of its own.
     struct alignas(64) MemberState {
@@ -59,6 +67,7 @@ private:
     const std::function<void(unsigned)>* job_ = nullptr;
     std::uint64_t jobsStarted_ = 0;    ///< written by member 0 only
     bool stopping_ = false;            ///< set before the last "job", which ends the workers
+    std::atomic<bool> resting_{false}; ///< see rest(); cleared by run()
     PassSignal started_;               ///< member 0 has started job n
     std::vector<PassSignal> finished_; ///< member m has finished job n
     std::vector<PassSignal> arrived_;  ///< member m has reached its n-th barrier
@@ -75,6 +84,20 @@ public:
     LazyThreadTeam(const LazyThreadTeam&) {}
     /// Keeps its own team.
     LazyThreadTeam& operator=(const LazyThreadTeam&) { return *this; }
+
+    /// Lets the team's workers sleep until its next job (ThreadTeam::rest), if there is a team.
+    void rest() {
+        if (team_) {
+            team_->rest();
+        }
+    }
+    /// Wakes resting workers now with an empty job, if there is a team, so that the next real job
+    /// does not pay for their wake-up.
+    void wake() {
+        if (team_) {
+            team_->run([](unsigned) {});
+        }
+    }
 
     /// The team of `size` members, made (or remade for another size) now if needed.
     ThreadTeam& get(unsigned size) {

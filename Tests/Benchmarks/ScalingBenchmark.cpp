@@ -250,10 +250,19 @@ enum class Stepping { single, quiet };
 
 /// Times one repeat of `steps` steps (of every bed of the size, in turn).
 void timeRepeat(SizeCase& size, std::size_t steps, Stepping stepping) {
+    // Several beds, each with its own thread team, take turns in this process; a team that has
+    // just finished would spin and yield its cores for 2 ms and slow the next bed several times
+    // over (a single simulation never meets another team). So each team rests between its turns.
+    // A size of one bed wakes its team untimed; the separate layouts' beds wake in turn, timed
+    // (woken all at once, the later ones would yield beside the first).
+    if (size.beds.size() == 1) {
+        size.beds.front()->interactions().wakeThreads();
+    }
     const auto start = std::chrono::steady_clock::now();
     if (stepping == Stepping::quiet) {
         for (auto& tiled : size.beds) {
             tiled->quietTimeSteps(steps);
+            tiled->interactions().restThreads();
         }
     } else {
         for (std::size_t s = 0; s < steps; ++s) {
@@ -263,6 +272,9 @@ void timeRepeat(SizeCase& size, std::size_t steps, Stepping stepping) {
         }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (auto& tiled : size.beds) {
+        tiled->interactions().restThreads();
+    }
     size.rates.push_back(size.n * static_cast<double>(steps) / seconds);
     size.timedSteps += static_cast<double>(steps);
 }

@@ -110,3 +110,21 @@ TEST(ThreadTeam, IdleWorkersSleepInsteadOfSpinning) {
     team.run([&](unsigned) { runs.fetch_add(1); });
     EXPECT_EQ(runs.load(), 4);
 }
+
+TEST(ThreadTeam, ARestingTeamSleepsAtOnceAndWakesForTheNextJob) {
+    // Without rest() an idle worker spins and then yields its core for up to 2 ms after each job;
+    // with it, a worker sleeps at its next clock check (a few microseconds). 40 pauses of 3 ms
+    // then cost two workers well under the 160 ms of CPU time that yielding through them would,
+    // and every job still runs on every member.
+    ThreadTeam team(3);
+    std::atomic<int> runs{0};
+    const double cpuBefore = processCpuSeconds();
+    for (int pause = 0; pause < 40; ++pause) {
+        team.run([&](unsigned) { runs.fetch_add(1); });
+        team.rest();
+        std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    }
+    const double cpu = processCpuSeconds() - cpuBefore;
+    EXPECT_EQ(runs.load(), 120);
+    EXPECT_LT(cpu, 0.04);
+}
