@@ -528,6 +528,9 @@ int main(int argc, char** argv) {
         for (Run& run : runs) {
             PaperBed& sim = *run.bed;
             const std::size_t rebuildsBefore = sim.interactions().rebuildCount();
+            // Each variant has its own thread team: the others rest while this one runs
+            // (InteractionHandler::restThreads), and this one is woken before its timing.
+            sim.interactions().wakeThreads();
             const auto start = std::chrono::steady_clock::now();
             if (run.variant.quiet) {
                 sim.quietTimeSteps(settings.steps); // a variant of its own: no output between the steps
@@ -546,6 +549,7 @@ int main(int argc, char** argv) {
             }
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            sim.interactions().restThreads();
             run.rates.push_back(static_cast<double>(settings.steps * sim.particles().size()) / seconds);
             run.rebuilds += sim.interactions().rebuildCount() - rebuildsBefore;
             std::printf("repeat %zu %s: %.4g particle-timesteps/s\n", r + 1, run.variant.name.c_str(),
