@@ -272,8 +272,10 @@ void timeRepeat(SizeCase& size, std::size_t steps, Stepping stepping) {
         }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (auto& tiled : size.beds) {
-        tiled->interactions().restThreads();
+    if (stepping != Stepping::quiet) {
+        for (auto& tiled : size.beds) {
+            tiled->interactions().restThreads(); // (quiet beds rested after their turns, above)
+        }
     }
     size.rates.push_back(size.n * static_cast<double>(steps) / seconds);
     size.timedSteps += static_cast<double>(steps);
