@@ -335,8 +335,14 @@ private:
                       const Vec3& gravity, double timeStep, const bool& renumber,
                       const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
                       ThreadTeam& threadTeam, unsigned team, const ThreadStepEnds& ends);
-    /// Sets each wall's force and torque from its block sums (the serial and parallel loops).
+    /// Sets each wall's force and torque from its block sums (the serial loops).
     void sumWallForces(WallHandler& walls) const;
+    /// Sets each wall's force and torque from the last range's running totals (the parallel loops).
+    void setWallForcesFromRunningTotals(WallHandler& walls) const;
+    /// 3. of ParallelForces.cpp: adds range `team`'s block sums to the lower ranges' running wall
+    /// totals, in block order, once those are ready, and raises wallTotalsReady_[team].
+    void addWallBlocksToRunningTotals(unsigned team, std::int64_t begin, std::int64_t end,
+                                      std::uint64_t pass);
     void prepareParallelBuffers(const ParticleHandler& particles, const WallHandler& walls, bool friction);
     bool listsStale(const ParticleHandler& particles, const WallHandler& walls,
                     double maxDisplacementSquared) const;
@@ -388,6 +394,9 @@ private:
     /// Each thread's signal that its range's forces (and second half kicks) are done, raised for
     /// pass forcePass_; member 0 waits for them between the steps of one job.
     std::vector<PassSignal> forcesDone_;
+    /// Each thread's signal that its running wall totals (ForceScratch::wallTotals) are set,
+    /// raised for pass forcePass_; the next range adds its blocks to them.
+    std::vector<PassSignal> wallTotalsReady_;
     std::uint64_t forcePass_ = 0;
     LazyThreadTeam threadTeam_;           ///< the threads of the parallel loops, started on first use
     std::vector<WallBlockSums> wallSums_; ///< each wall's per-block sums (WallBlockSums.h)
@@ -408,6 +417,9 @@ private:
         /// grows its own from the same values, so all take the same decisions without a write
         /// that the others would have to wait for.
         DisplacementBound displacementBound;
+        /// Each wall's force and torque summed over the blocks of this range and all lower ones,
+        /// in block order (WallBlockSums.h); the last range's are the walls' totals.
+        std::vector<WallTotal> wallTotals;
         std::exception_ptr failure; ///< what this thread's part of the step threw (none may pass a barrier)
         alignas(64) unsigned char padding[256];
     };

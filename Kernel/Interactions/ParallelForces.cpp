@@ -23,9 +23,16 @@
 //     contacts, wall by wall. Their forces are then final, and it hands its range to
 //     computeForces' afterForces (the second half kick). Its range starts at a multiple of the
 //     wall sums' block, so it sums whole blocks;
-//  3. (after the team's job) each wall's total is summed from the block sums.
+//  3. it adds its blocks' wall sums, in block order, to the running totals of the lower ranges,
+//     which it waits for (PassSignal), and raises its own; the last range's totals are the
+//     walls' forces and torques, set after the team's job (or between its steps, below). So
+//     each range's block sums stay in its own core's cache, and only one value per wall and
+//     range crosses to the next core. (Member 0 summing every range's blocks itself, as before,
+//     took the others' block-sum lines from their cores each step, which made their wall loops
+//     20 % slower: Performance.md, ninth session.)
 // During quiet steps (moveAndComputeForcesForSteps) one job takes the steps of a balancer window:
-// there 3. and the walls' and the clock's work fall to member 0 between two steps, after the
+// there setting the walls' totals and the walls' and the clock's work fall to member 0 between
+// two steps, after the
 // others' "forces done" signals, while the others already go on with the next step; everyone
 // meets at 0.'s barrier. Every step of the job but its last does 0. of the next step in its force
 // loop, chunk by chunk after the second half kick, as one thread does (kickAndMoveAhead): then 0.
@@ -93,6 +100,42 @@ void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles
     for (WallBlockSums& sums : wallSums_) {
         sums.resize(particles.size());
     }
+    for (ForceScratch& scratch : scratch_) {
+        scratch.wallTotals.resize(walls.size());
+    }
+}
+
+void InteractionHandler::addWallBlocksToRunningTotals(unsigned team, std::int64_t begin, std::int64_t end,
+                                                      std::uint64_t pass) {
+    const std::vector<WallTotal>* lower = nullptr;
+    if (team > 0) {
+        wallTotalsReady_[team - 1].waitFor(pass);
+        lower = &scratch_[team - 1].wallTotals;
+    }
+    // The blocks of [begin, end): begin is a multiple of the block, and only the last range's end
+    // may not be, so every block belongs to exactly one range.
+    const auto firstBlock = static_cast<std::size_t>(begin / wallSumBlock);
+    const auto endBlock = static_cast<std::size_t>((end + wallSumBlock - 1) / wallSumBlock);
+    std::vector<WallTotal>& totals = scratch_[team].wallTotals;
+    for (std::size_t w = 0; w < totals.size(); ++w) {
+        // As WallBlockSums::totalForce: from zero, adding the blocks in order.
+        WallTotal total = lower != nullptr ? (*lower)[w] : WallTotal{};
+        const WallBlockSums& sums = wallSums_[w];
+        for (std::size_t b = firstBlock; b < endBlock; ++b) {
+            total.force += sums.force[b];
+            total.torque += sums.torque[b];
+        }
+        totals[w] = total;
+    }
+    wallTotalsReady_[team].raise(pass);
+}
+
+void InteractionHandler::setWallForcesFromRunningTotals(WallHandler& walls) const {
+    const std::vector<WallTotal>& totals = scratch_.back().wallTotals;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        walls[w].resetForce();
+        walls[w].addForce(totals[w].force, totals[w].torque);
+    }
 }
 
 template <bool Friction>
@@ -105,6 +148,7 @@ void InteractionHandler::computeForcesInParallel(
     if (crossingReady_.size() != teams) {
         crossingReady_ = std::vector<PassSignal>(teams);
         forcesDone_ = std::vector<PassSignal>(teams);
+        wallTotalsReady_ = std::vector<PassSignal>(teams);
     }
     ThreadTeam& threadTeam = threadTeam_.get(teams);
     // Each step is timed for the pair-loop chooser, from its start to the end of its forces; a step
@@ -141,7 +185,7 @@ void InteractionHandler::computeForcesInParallel(
                     }
                     const double otherWorkStart = wallClockSeconds();
                     try {
-                        sumWallForces(walls);
+                        setWallForcesFromRunningTotals(walls);
                         balancer_.endStep();
                         finishPairLoop(timing);
                         boundary->finishStep();
@@ -179,7 +223,7 @@ void InteractionHandler::computeForcesInParallel(
                                          [](const ForceScratch& s) { return bool(s.failure); });
         if (!stopped) {
             done += jobSteps;
-            sumWallForces(walls);
+            setWallForcesFromRunningTotals(walls);
             balancer_.endStep();
             finishPairLoop(timing);
         }
@@ -279,6 +323,10 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                                        stepEnds);
     } catch (...) {
         scratch_[team].failure = std::current_exception(); // seen by all at the next barrier
+        // The others must not wait for this range's results forever: they go on with whatever
+        // the buffers hold, and the step's results are thrown away at that barrier.
+        crossingReady_[team].raise(forcePass_);
+        wallTotalsReady_[team].raise(forcePass_);
     }
     return true;
 }
@@ -525,6 +573,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             scratch_[team].moved[1 - ends.parity] = nextMoved;
         }
         balancer_.record(team, wallClockSeconds() - workStart - waited);
+        // 3. This range's wall sums onto the lower ranges' (its wait is not this range's work).
+        addWallBlocksToRunningTotals(team, begin, end, pass);
     }
 }
 

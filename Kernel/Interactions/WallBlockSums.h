@@ -49,6 +49,13 @@ private:
     }
 };
 
+/// A wall's force and torque summed over the blocks of some particle ranges, on a cache line of its
+/// own: one thread writes it and the next reads it (ParallelForces.cpp).
+struct alignas(64) WallTotal {
+    Vec3 force = Vec3::Zero();  ///< minus the sum of the contact forces on the particles
+    Vec3 torque = Vec3::Zero(); ///< minus the sum of (contact point - wall origin) x force
+};
+
 /// One thread's sums of one wall's contacts for its particles [begin, end) (begin a multiple of
 /// wallSumBlock): contacts come in candidate order; a block's running sum is stored when a contact
 /// of a later block arrives, and by finish(). Blocks without contacts are stored as zero.
