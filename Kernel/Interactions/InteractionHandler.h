@@ -419,7 +419,7 @@ private:
         DisplacementBound displacementBound;
         /// Each wall's force and torque summed over the blocks of this range and all lower ones,
         /// in block order (WallBlockSums.h); the last range's are the walls' totals.
-        std::vector<WallTotal> wallTotals;
+        std::vector<WallSum> wallTotals;
         std::exception_ptr failure; ///< what this thread's part of the step threw (none may pass a barrier)
         alignas(64) unsigned char padding[256];
     };

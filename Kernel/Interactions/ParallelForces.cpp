@@ -107,7 +107,7 @@ void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles
 
 void InteractionHandler::addWallBlocksToRunningTotals(unsigned team, std::int64_t begin, std::int64_t end,
                                                       std::uint64_t pass) {
-    const std::vector<WallTotal>* lower = nullptr;
+    const std::vector<WallSum>* lower = nullptr;
     if (team > 0) {
         wallTotalsReady_[team - 1].waitFor(pass);
         lower = &scratch_[team - 1].wallTotals;
@@ -116,14 +116,14 @@ void InteractionHandler::addWallBlocksToRunningTotals(unsigned team, std::int64_
     // may not be, so every block belongs to exactly one range.
     const auto firstBlock = static_cast<std::size_t>(begin / wallSumBlock);
     const auto endBlock = static_cast<std::size_t>((end + wallSumBlock - 1) / wallSumBlock);
-    std::vector<WallTotal>& totals = scratch_[team].wallTotals;
+    std::vector<WallSum>& totals = scratch_[team].wallTotals;
     for (std::size_t w = 0; w < totals.size(); ++w) {
         // As WallBlockSums::totalForce: from zero, adding the blocks in order.
-        WallTotal total = lower != nullptr ? (*lower)[w] : WallTotal{};
+        WallSum total = lower != nullptr ? (*lower)[w] : WallSum{};
         const WallBlockSums& sums = wallSums_[w];
         for (std::size_t b = firstBlock; b < endBlock; ++b) {
-            total.force += sums.force[b];
-            total.torque += sums.torque[b];
+            total.force += sums.block[b].force;
+            total.torque += sums.block[b].torque;
         }
         totals[w] = total;
     }
@@ -131,7 +131,7 @@ void InteractionHandler::addWallBlocksToRunningTotals(unsigned team, std::int64_
 }
 
 void InteractionHandler::setWallForcesFromRunningTotals(WallHandler& walls) const {
-    const std::vector<WallTotal>& totals = scratch_.back().wallTotals;
+    const std::vector<WallSum>& totals = scratch_.back().wallTotals;
     for (std::size_t w = 0; w < walls.size(); ++w) {
         walls[w].resetForce();
         walls[w].addForce(totals[w].force, totals[w].torque);

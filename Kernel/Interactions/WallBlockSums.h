@@ -22,38 +22,39 @@ namespace janssen {
 /// Particles per block of the wall sums; thread ranges start at multiples of it.
 inline constexpr std::uint32_t wallSumBlock = 64;
 
+/// A wall's force and torque summed over some of its contacts, on a cache line of its own: one
+/// thread writes it and another may read it (ParallelForces.cpp), and a line shared with a
+/// neighbouring sum written by another thread would move between their cores at every store.
+struct alignas(64) WallSum {
+    Vec3 force = Vec3::Zero();  ///< minus the sum of the contact forces on the particles
+    Vec3 torque = Vec3::Zero(); ///< minus the sum of (contact point - wall origin) x force
+};
+
 /// One wall's per-block sums of the force and torque on the wall (minus the particles' shares).
 struct WallBlockSums {
-    std::vector<Vec3> force;  ///< per block: minus the sum of the contact forces on the particles
-    std::vector<Vec3> torque; ///< per block: minus the sum of (contact point - wall origin) x force
+    std::vector<WallSum> block; ///< per block of wallSumBlock particles
 
     /// Room for the blocks of `particleCount` particles.
     void resize(std::size_t particleCount) {
-        const std::size_t blocks = (particleCount + wallSumBlock - 1) / wallSumBlock;
-        force.resize(blocks);
-        torque.resize(blocks);
+        block.resize((particleCount + wallSumBlock - 1) / wallSumBlock);
     }
 
     /// The wall's total force: the blocks' sums in block order.
-    Vec3 totalForce() const { return sum(force); }
-    /// The wall's total torque about its origin, summed the same way.
-    Vec3 totalTorque() const { return sum(torque); }
-
-private:
-    static Vec3 sum(const std::vector<Vec3>& blocks) {
+    Vec3 totalForce() const {
         Vec3 total = Vec3::Zero();
-        for (const Vec3& block : blocks) {
-            total += block;
+        for (const WallSum& sum : block) {
+            total += sum.force;
         }
         return total;
     }
-};
-
-/// A wall's force and torque summed over the blocks of some particle ranges, on a cache line of its
-/// own: one thread writes it and the next reads it (ParallelForces.cpp).
-struct alignas(64) WallTotal {
-    Vec3 force = Vec3::Zero();  ///< minus the sum of the contact forces on the particles
-    Vec3 torque = Vec3::Zero(); ///< minus the sum of (contact point - wall origin) x force
+    /// The wall's total torque about its origin, summed the same way.
+    Vec3 totalTorque() const {
+        Vec3 total = Vec3::Zero();
+        for (const WallSum& sum : block) {
+            total += sum.torque;
+        }
+        return total;
+    }
 };
 
 /// One thread's sums of one wall's contacts for its particles [begin, end) (begin a multiple of
@@ -66,8 +67,7 @@ public:
         : sums_(sums), block_(begin / wallSumBlock),
           endBlock_((static_cast<std::size_t>(end) + wallSumBlock - 1) / wallSumBlock) {
         for (std::size_t b = block_; b < endBlock_; ++b) {
-            sums_.force[b].setZero();
-            sums_.torque[b].setZero();
+            sums_.block[b] = WallSum{};
         }
     }
 
@@ -89,8 +89,8 @@ public:
 private:
     void store() {
         if (block_ < endBlock_) {
-            sums_.force[block_] = force_;
-            sums_.torque[block_] = torque_;
+            sums_.block[block_].force = force_;
+            sums_.block[block_].torque = torque_;
         }
         force_.setZero();
         torque_.setZero();
