@@ -223,8 +223,13 @@ void DPMBase::quietTimeSteps(std::uint64_t count) {
         initialize();
     }
     flushSubnormalsToZero();
-    const InteractionHandler::StepBoundary boundary{[this] { finishStep(); }, [this] { return startStep(); },
-                                                    [this] { return nextStepStill(); }};
+    InteractionHandler::StepBoundary boundary{[this] { finishStep(); }, [this] { return startStep(); },
+                                              [this] { return nextStepStill(); }};
+    // Only a wall moved by its force reads it between two steps (in its kick).
+    boundary.readsWallForces = false;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        boundary.readsWallForces = boundary.readsWallForces || walls_[w].movedByItsForce();
+    }
     while (count > 0) {
         // A stretch ends at a stability check, which reads whole-step velocities and overlaps.
         const std::uint64_t untilCheck =

@@ -188,6 +188,10 @@ public:
         /// True if the next startStep will neither move a wall nor renumber: that step may then
         /// begin before this one's boundary (paired steps, below). Empty: never.
         std::function<bool()> nextStepStill;
+        /// False if neither finishStep nor startStep reads the walls' forces (no wall is moved by
+        /// its force): the walls' forces and torques are then set after the last step only, and
+        /// several threads skip the work of adding them up in the steps before it.
+        bool readsWallForces = true;
     };
 
     /// `steps` time steps of moveAndComputeForces, the first started by the caller (`renumber`
@@ -328,6 +332,7 @@ private:
         bool measure = false;
         bool movedAhead = false;
         bool forcesStarted = false; ///< the step's m g is set already (moved ahead, or by its move)
+        bool sumWallTotals = true;  ///< the step's wall totals are read (StepBoundary::readsWallForces)
         const ParticleRangeMove* kickAndMoveAhead = nullptr;
     };
     template <bool Friction>

@@ -156,6 +156,8 @@ void InteractionHandler::computeForcesInParallel(
     PairLoopTiming timing = startPairLoop();
     bool renumberThisStep = renumber; // written by member 0 between steps, read after the barrier
     bool stopped = false;             // a failure or a non-finite position ended the steps
+    // The walls' totals between two steps of a job, only where the boundary reads them.
+    const bool wallForcesEachStep = boundary == nullptr || boundary->readsWallForces;
     for (std::uint64_t done = 0; done < steps && !stopped;) {
         if (done > 0) {
             // Between two jobs: as between two steps of a job, below.
@@ -185,7 +187,9 @@ void InteractionHandler::computeForcesInParallel(
                     }
                     const double otherWorkStart = wallClockSeconds();
                     try {
-                        setWallForcesFromRunningTotals(walls);
+                        if (wallForcesEachStep) {
+                            setWallForcesFromRunningTotals(walls);
+                        }
                         balancer_.endStep();
                         finishPairLoop(timing);
                         boundary->finishStep();
@@ -209,6 +213,7 @@ void InteractionHandler::computeForcesInParallel(
                 ends.measure = done == 0 && k == 0;
                 ends.movedAhead = kickAndMoveAhead != nullptr && k > 0;
                 ends.kickAndMoveAhead = k + 1 < jobSteps ? kickAndMoveAhead : nullptr;
+                ends.sumWallTotals = wallForcesEachStep || k + 1 == jobSteps;
                 if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,
                                             move, afterForces, threadTeam, team, ends)) {
                     if (team == 0) {
@@ -573,8 +578,11 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             scratch_[team].moved[1 - ends.parity] = nextMoved;
         }
         balancer_.record(team, wallClockSeconds() - workStart - waited);
-        // 3. This range's wall sums onto the lower ranges' (its wait is not this range's work).
-        addWallBlocksToRunningTotals(team, begin, end, pass);
+        // 3. This range's wall sums onto the lower ranges' (its wait is not this range's work),
+        // unless nothing reads this step's.
+        if (ends.sumWallTotals) {
+            addWallBlocksToRunningTotals(team, begin, end, pass);
+        }
     }
 }
 

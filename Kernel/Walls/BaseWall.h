@@ -57,6 +57,9 @@ public:
     /// While no wall can, quiet steps on one thread may start a step before the last one's
     /// boundary (InteractionHandler, "paired steps").
     virtual bool movesWithTime() const { return false; }
+    /// True if the wall's kick uses the force on it (a free wall), so that its force must be set
+    /// after every step; a wall that only reports its force needs it only where it is read.
+    virtual bool movedByItsForce() const { return false; }
 
     /// State beyond origin and velocity that a wall type needs to continue a run exactly (e.g. a
     /// free wall's mass and friction state), as stored in restart files. Plain walls have none.

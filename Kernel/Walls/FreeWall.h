@@ -48,6 +48,8 @@ public:
     void drift(double newTime, double timeStep) override;
     /// A free wall moves with the forces on it.
     bool movesWithTime() const override { return true; }
+    /// Its kick uses the push.
+    bool movedByItsForce() const override { return true; }
 
     /// Restart support: {mass, held}.
     std::vector<double> extraState() const override { return {mass_, held_ ? 1.0 : 0.0}; }

@@ -8,6 +8,7 @@
 #include "DPMBase.h"
 #include "Interactions/NumericalInstability.h"
 #include "Particles/RandomInsertion.h"
+#include "Walls/FreeWall.h"
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,19 @@ public:
 private:
     bool friction_;
     bool movingWall_;
+};
+
+/// Pour with a free wall at y = 0.025, inside the fixed one at 0.03: the grains push it, so its
+/// kick reads the force on it after every step.
+class PourAgainstAFreeWall : public Pour {
+public:
+    using Pour::Pour;
+    void setupInitialConditions() override {
+        Pour::setupInitialConditions();
+        const SpeciesIndex wallSpecies = walls()[0].species();
+        walls().emplace<FreeWall>("free", wallSpecies, Vec3(0, 1, 0), Vec3(0, 0.025, 0), 0.005, 0.2,
+                                  gravity());
+    }
 };
 
 bool sameBits(const CacheLineArray<Vec3>& a, const CacheLineArray<Vec3>& b) {
@@ -540,4 +554,23 @@ TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
     EXPECT_TRUE(all(moves, 1)) << "the second call's move was done ahead";
     EXPECT_TRUE(all(kicks, 1));
     EXPECT_TRUE(all(kicksAndMoves, 1));
+}
+
+TEST(QuietSteps, AFreeWallGetsItsForceAfterEveryQuietStep) {
+    // Between two quiet steps the walls' forces are set only if a wall's kick reads them
+    // (StepBoundary::readsWallForces); a free wall's does, on any thread count.
+    PourAgainstAFreeWall single(1, 500), quiet(1, 500), quietTwo(2, 500);
+    for (int k = 0; k < 3000; ++k) {
+        single.timeStep();
+    }
+    for (PourAgainstAFreeWall* run : {&quiet, &quietTwo}) {
+        run->quietTimeSteps(1000);
+        run->quietTimeSteps(2000);
+    }
+    const auto& wall = static_cast<const FreeWall&>(single.walls()[5]);
+    EXPECT_GT(wall.origin().y(), 0.025) << "the grains must have pushed the free wall out";
+    for (const PourAgainstAFreeWall* run : {&quiet, &quietTwo}) {
+        expectSameState(single, *run);
+        EXPECT_EQ(std::memcmp(run->walls()[5].origin().data(), wall.origin().data(), sizeof(Vec3)), 0);
+    }
 }
