@@ -496,6 +496,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         // (DisplacementCheck::forcesStarted).
         block.count = 0;
         std::int64_t withGravity = ends.forcesStarted ? end : incomingEnd;
+        bool wallTotalsAdded = !ends.sumWallTotals; // 3., below
         for (std::int64_t chunkBegin = begin; chunkBegin < end; chunkBegin += forceChunk_) {
             const std::int64_t chunkEnd = std::min<std::int64_t>(end, chunkBegin + forceChunk_);
             for (const std::int64_t reached = std::min(end, chunkEnd + reach); withGravity < reached;
@@ -561,6 +562,12 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
             computeWallForcesOfRange<Friction>(particles, walls, species, timeStep,
                                                static_cast<std::uint32_t>(chunkBegin),
                                                static_cast<std::uint32_t>(chunkEnd), scratch_[team].walls);
+            // 3. for the first range, whose totals wait for no other: before its last kick, so
+            // that the next range need not wait for that kick's stores too.
+            if (team == 0 && chunkEnd == end && !wallTotalsAdded) {
+                addWallBlocksToRunningTotals(team, begin, end, pass);
+                wallTotalsAdded = true;
+            }
             // Then the second half kick, or in a quiet job also the next step's first half kick
             // and drift: no other thread reads the chunk's particles any more (the rows that the
             // later ranges' crossing pairs read lie at or beyond waitRow, whose wait has passed).
@@ -579,8 +586,8 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
         }
         balancer_.record(team, wallClockSeconds() - workStart - waited);
         // 3. This range's wall sums onto the lower ranges' (its wait is not this range's work),
-        // unless nothing reads this step's.
-        if (ends.sumWallTotals) {
+        // unless nothing reads this step's or the first range did so above.
+        if (!wallTotalsAdded) {
             addWallBlocksToRunningTotals(team, begin, end, pass);
         }
     }
