@@ -100,7 +100,9 @@ public:
     /// then also does the next step's first half kick and drift, chunk by chunk, instead of a
     /// pass of its own; on several, the steps of a range-balancer window run in one thread-team
     /// job (InteractionHandler::moveAndComputeForcesForSteps). The particles are at a whole step
-    /// again when the call returns (and after a NumericalInstability, half a step ahead). Stretches
+    /// again when the call returns (and after a NumericalInstability, half a step ahead). The
+    /// walls' forces are those of the last step when it returns; between its steps they are kept
+    /// up to date only if a wall is moved by its force (BaseWall::movedByItsForce). Stretches
     /// end at the stability checks. Throws NumericalInstability.
     void quietTimeSteps(std::uint64_t count);
 
