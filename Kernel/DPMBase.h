@@ -101,8 +101,9 @@ public:
     /// pass of its own; on several, the steps of a range-balancer window run in one thread-team
     /// job (InteractionHandler::moveAndComputeForcesForSteps). The particles are at a whole step
     /// again when the call returns (and after a NumericalInstability, half a step ahead). The
-    /// walls' forces are those of the last step when it returns; between its steps they are kept
-    /// up to date only if a wall is moved by its force (BaseWall::movedByItsForce). Stretches
+    /// walls' forces are those of the last step when it returns; between its steps (for the walls'
+    /// own kicks) they are sure to be up to date only if a wall is moved by its force
+    /// (BaseWall::movedByItsForce; several threads then add them up after every step). Stretches
     /// end at the stability checks. Throws NumericalInstability.
     void quietTimeSteps(std::uint64_t count);
 
