@@ -24,21 +24,22 @@
 //     computeForces' afterForces (the second half kick). Its range starts at a multiple of the
 //     wall sums' block, so it sums whole blocks;
 //  3. it adds its blocks' wall sums, in block order, to the running totals of the lower ranges,
-//     which it waits for (PassSignal), and raises its own; the last range's totals are the
-//     walls' forces and torques, set after the team's job (or between its steps, below). So
-//     each range's block sums stay in its own core's cache, and only one value per wall and
-//     range crosses to the next core. (Member 0 summing every range's blocks itself, as before,
-//     took the others' block-sum lines from their cores each step, which made their wall loops
-//     20 % slower: Performance.md, ninth session.)
+//     which it waits for (PassSignal), and raises its own (the first range, which waits for
+//     none, does so before its last kick); the last range's totals are the walls' forces and
+//     torques, set after the team's job (or between its steps, below). So each range's block
+//     sums stay in its own core's cache, and only one value per wall and range crosses to the
+//     next core. (Member 0 summing every range's blocks itself, as before, took the others'
+//     block-sum lines from their cores each step, which made their wall loops 20 % slower:
+//     Performance.md, ninth session.)
 // During quiet steps (moveAndComputeForcesForSteps) one job takes the steps of a balancer window:
-// there setting the walls' totals and the walls' and the clock's work fall to member 0 between
-// two steps, after the
-// others' "forces done" signals, while the others already go on with the next step; everyone
-// meets at 0.'s barrier. Every step of the job but its last does 0. of the next step in its force
-// loop, chunk by chunk after the second half kick, as one thread does (kickAndMoveAhead): then 0.
-// of the next step is only its barrier and decision. A thread may thus write the next step's
-// displacements while member 0 still reads this step's, which is why they are kept per step
-// parity.
+// there the walls' and the clock's work fall to member 0 between two steps, after the others'
+// "forces done" signals, while the others already go on with the next step; everyone meets at
+// 0.'s barrier. 3. is done there only in the job's last step, unless the walls' kicks read their
+// forces between the steps (StepBoundary::readsWallForces). Every step of the job but its last
+// does 0. of the next step in its force loop, chunk by chunk after the second half kick, as one
+// thread does (kickAndMoveAhead): then 0. of the next step is only its barrier and decision. A
+// thread may thus write the next step's displacements while member 0 still reads this step's,
+// which is why they are kept per step parity.
 // The signals replace a barrier between 1 and 2, at which every thread waited for the slowest.
 // A later range evaluates the crossing pairs, not the rows' owner, because it can do so at once,
 // while the owner has most of its rows to do first; the owner's wait is what keeps its particles'
