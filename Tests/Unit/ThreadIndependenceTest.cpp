@@ -76,7 +76,7 @@ bool sameBits(const CacheLineArray<Vec3>& a, const CacheLineArray<Vec3>& b) {
 }
 
 /// Expects the particles' positions, velocities, angular velocities and forces and the walls'
-/// forces of the two runs to be equal bit for bit.
+/// forces and torques of the two runs to be equal bit for bit.
 void expectSameState(const DPMBase& expected, const DPMBase& actual) {
     EXPECT_TRUE(sameBits(expected.particles().position, actual.particles().position));
     EXPECT_TRUE(sameBits(expected.particles().velocity, actual.particles().velocity));
@@ -88,6 +88,10 @@ void expectSameState(const DPMBase& expected, const DPMBase& actual) {
             std::memcmp(expected.walls()[w].force().data(), actual.walls()[w].force().data(), sizeof(Vec3)),
             0)
             << "wall " << w;
+        EXPECT_EQ(
+            std::memcmp(expected.walls()[w].torque().data(), actual.walls()[w].torque().data(), sizeof(Vec3)),
+            0)
+            << "wall " << w << "'s torque";
     }
 }
 
