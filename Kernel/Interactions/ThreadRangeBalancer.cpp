@@ -9,8 +9,7 @@ namespace janssen {
 
 void ThreadRangeBalancer::reset(unsigned teams) {
     shares_.assign(teams, 1.0 / teams);
-    seconds_.assign(teams, 0.0);
-    particleSteps_.assign(teams, 0.0);
+    samples_.assign(teams, WindowSamples{});
     speed_.assign(teams, 0.0);
     steps_ = 0;
 }
@@ -37,9 +36,16 @@ const std::vector<std::int64_t>& ThreadRangeBalancer::ranges(std::size_t particl
 }
 
 void ThreadRangeBalancer::record(unsigned team, double seconds) {
-    if (team < seconds_.size() && team + 1 < start_.size()) {
-        seconds_[team] += seconds;
-        particleSteps_[team] += static_cast<double>(start_[team + 1] - start_[team]);
+    if (team >= samples_.size() || team + 1 >= start_.size()) {
+        return;
+    }
+    WindowSamples& samples = samples_[team];
+    const double busy = seconds + samples.otherSeconds;
+    samples.otherSeconds = 0.0;
+    const auto particles = static_cast<double>(start_[team + 1] - start_[team]);
+    // An empty range or a step too short for the clock measures nothing.
+    if (particles > 0.0 && busy > 0.0 && samples.count < window) {
+        samples.speed[samples.count++] = particles / busy;
     }
 }
 
@@ -50,8 +56,15 @@ void ThreadRangeBalancer::endStep() {
     const std::size_t teams = shares_.size();
     bool measured = true;
     for (std::size_t t = 0; t < teams; ++t) {
-        measured = measured && seconds_[t] > 0.0 && particleSteps_[t] > 0.0;
-        speed_[t] = measured ? particleSteps_[t] / seconds_[t] : 0.0;
+        WindowSamples& samples = samples_[t];
+        measured = measured && samples.count > 0;
+        if (measured) {
+            // The median (the upper one of an even count): nth_element may reorder the samples,
+            // which are dropped below anyway.
+            const auto middle = samples.speed.begin() + samples.count / 2;
+            std::nth_element(samples.speed.begin(), middle, samples.speed.begin() + samples.count);
+            speed_[t] = *middle;
+        }
     }
     if (measured) {
         const double totalSpeed = std::accumulate(speed_.begin(), speed_.end(), 0.0);
@@ -67,8 +80,9 @@ void ThreadRangeBalancer::endStep() {
             share /= sum;
         }
     }
-    std::fill(seconds_.begin(), seconds_.end(), 0.0);
-    std::fill(particleSteps_.begin(), particleSteps_.end(), 0.0);
+    for (WindowSamples& samples : samples_) {
+        samples.count = 0;
+    }
     steps_ = 0;
 }
 

@@ -5,7 +5,10 @@
 /// slowest thread, and on a shared machine the cores are not equally fast (on the 2-core test
 /// machine one core ran the benchmark at 1.4e7 particle-timesteps per second, the other at 2.1e7;
 /// Documentation/Performance.md). Each thread reports the seconds its range took; every `window`
-/// steps the shares move towards the measured speeds.
+/// steps the shares move towards the threads' speeds, each the median over the window's steps: a
+/// step that something else slowed (the host taking a core away for a millisecond, a worker
+/// woken late) says nothing about the split, and in a sum of the window's times it would move
+/// the shares as far as a thread twice as slow (Performance.md, ninth session).
 ///
 /// The split changes no result: the parallel loops give the serial loops' forces bit for bit for
 /// any ranges whose starts are multiples of `alignment` (ParallelForces.cpp, WallBlockSums.h), so
@@ -14,6 +17,7 @@
 #include "Interactions/WallBlockSums.h"
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -46,8 +50,8 @@ public:
     /// still had work of theirs (member 0's work between the steps of a job, while the others do
     /// their move for the next step): its share leaves room for it.
     void recordOtherWork(unsigned team, double seconds) {
-        if (team < seconds_.size()) {
-            seconds_[team] += seconds;
+        if (team < samples_.size()) {
+            samples_[team].otherSeconds += seconds; // counted with its next record
         }
     }
 
@@ -56,8 +60,8 @@ public:
         return fixed_ ? std::numeric_limits<std::uint64_t>::max() : window - std::min(steps_, window - 1);
     }
 
-    /// Ends a step: every `window` steps, moves the shares halfway towards each thread's measured
-    /// speed (particles per second), unless the shares are fixed.
+    /// Ends a step: every `window` steps, moves the shares halfway towards each thread's median
+    /// speed over the window's steps (particles per second), unless the shares are fixed.
     void endStep();
 
     /// Fixes the shares (fractions of the particles, one per thread, summing to 1) and stops
@@ -74,9 +78,15 @@ private:
 
     std::vector<double> shares_;
     std::vector<std::int64_t> start_;
-    std::vector<double> seconds_;       ///< busy time of each thread in this window
-    std::vector<double> particleSteps_; ///< particles times steps of each thread in this window
-    std::vector<double> speed_;         ///< particles per second of each thread (no allocation per window)
+    /// One thread's speeds (particles per second) in the steps of this window, on cache lines of
+    /// their own (each thread records its own in every step).
+    struct alignas(64) WindowSamples {
+        std::array<double, window> speed{};
+        unsigned count = 0;
+        double otherSeconds = 0.0; ///< recordOtherWork's, not yet in a sample
+    };
+    std::vector<WindowSamples> samples_;
+    std::vector<double> speed_; ///< each thread's median speed (no allocation per window)
     unsigned steps_ = 0;
     bool fixed_ = false;
 };

@@ -1,5 +1,5 @@
 // The thread-range balancer: ranges cover the particles once, in order, and the shares move
-// towards the threads' measured speeds.
+// towards the threads' median speeds over each window.
 
 #include "Interactions/ThreadRangeBalancer.h"
 
@@ -54,6 +54,25 @@ TEST(ThreadRangeBalancer, SharesMoveHalfwayToTheMeasuredSpeedsEachWindow) {
     // Equal speeds bring it back to halves.
     simulate(balancer, 3000, {1e-9, 1e-9}, 12);
     EXPECT_NEAR(balancer.shares()[0], 0.5, 2e-3);
+}
+
+TEST(ThreadRangeBalancer, ASingleDisturbedStepDoesNotMoveTheShares) {
+    // Equal speeds, but in one step of the window thread 1 took a hundred times as long (the host
+    // took its core away): the median speed ignores it, where a sum of the window's times would
+    // have measured thread 1 at 64 / 163 of thread 0's speed and moved its share to 0.39.
+    ThreadRangeBalancer balancer;
+    for (unsigned step = 0; step < ThreadRangeBalancer::window; ++step) {
+        const std::vector<std::int64_t> start = balancer.ranges(3000, 2);
+        for (unsigned t = 0; t < 2; ++t) {
+            const double slowdown = t == 1 && step == 10 ? 100.0 : 1.0;
+            balancer.record(t, 1e-9 * slowdown * static_cast<double>(start[t + 1] - start[t]));
+        }
+        balancer.endStep();
+    }
+    EXPECT_NEAR(balancer.shares()[0], 0.5, 1e-3);
+    // A thread that is slower in most steps still gets its smaller share.
+    simulate(balancer, 3000, {2e-9, 1e-9}, 1);
+    EXPECT_NEAR(balancer.shares()[0], 0.5 * (0.5 + 1.0 / 3.0), 1e-3);
 }
 
 TEST(ThreadRangeBalancer, AThreadCountChangeStartsAgainFromEqualShares) {
