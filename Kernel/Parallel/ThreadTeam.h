@@ -49,9 +49,10 @@ public:
 
     /// Lets the workers sleep at once while they wait for the next job, instead of spinning and
     /// then yielding their cores for up to PassSignal::yieldSeconds: for a caller that knows the
-    /// next job is far off, or that runs other thread teams meanwhile (a yielding worker of one
-    /// team slowed the next team's small jobs several times over on the 2-core test machine). The
-    /// next run() wakes them, and pays for it (70-200 us there).
+    /// next job is far off, or that runs other thread teams meanwhile, so that idle workers do not
+    /// burn cores the other teams could use (whether this cures the small beds' slow turns in
+    /// interleaved benchmark runs is not settled: Performance.md, eighth and ninth sessions). The
+    /// next run() wakes them, and pays for it (70-200 us on the 2-core test machine).
     void rest() { resting_.store(true, std::memory_order_relaxed); }
 
 private:
