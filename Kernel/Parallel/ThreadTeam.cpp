@@ -5,7 +5,7 @@
 namespace janssen {
 
 ThreadTeam::ThreadTeam(unsigned size)
-    : size_(std::max(size, 1U)), finished_(size_), arrived_(size_), members_(size_) {
+    : size_(std::max(size, 1U)), finished_(size_), arrived_(size_), members_(size_), cores_(size_) {
     workers_.reserve(size_ - 1);
     for (unsigned member = 1; member < size_; ++member) {
         workers_.emplace_back([this, member] { workerLoop(member); });
@@ -24,6 +24,7 @@ void ThreadTeam::run(const std::function<void(unsigned member)>& job) {
     job_ = &job;
     const std::uint64_t number = ++jobsStarted_;
     resting_.store(false, std::memory_order_relaxed);
+    memberZeroCore_ = size_ > 1 ? CoreSeparation::currentCore() : -1;
     started_.raise(number);
     members_[0].failure = nullptr;
     try {
@@ -57,6 +58,9 @@ void ThreadTeam::workerLoop(unsigned member) {
         started_.waitFor(number, &resting_);
         if (stopping_) {
             return;
+        }
+        if (cores_.moveOffCore(memberZeroCore_)) {
+            movesOffMemberZerosCore_.fetch_add(1, std::memory_order_relaxed);
         }
         members_[member].failure = nullptr;
         try {

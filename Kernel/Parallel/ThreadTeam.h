@@ -11,9 +11,12 @@
 /// a wait is longer (a worker between runs: output, driver code, the end of the program; or a
 /// member waiting for one that has no core), instead of holding a core.
 ///
+/// A worker that starts a job on member 0's core moves off it (CoreSeparation.h).
+///
 /// A job must not throw past a barrier: the other members would wait there forever. The force
 /// loops catch exceptions where they can occur and let them out after the job.
 
+#include "Parallel/CoreSeparation.h"
 #include "Parallel/PassSignal.h"
 
 #include <atomic>
@@ -55,6 +58,12 @@ public:
     /// next run() wakes them, and pays for it (70-200 us on the 2-core test machine).
     void rest() { resting_.store(true, std::memory_order_relaxed); }
 
+    /// How often a worker found itself on member 0's core at the start of a job and moved off it
+    /// (CoreSeparation), since the team was made.
+    std::uint64_t movesOffMemberZerosCore() const {
+        return movesOffMemberZerosCore_.load(std::memory_order_relaxed);
+    }
+
 private:
     /// What only one member writes, on a cache line of its own.
     struct alignas(64) MemberState {
@@ -67,12 +76,15 @@ private:
     unsigned size_;
     const std::function<void(unsigned)>* job_ = nullptr;
     std::uint64_t jobsStarted_ = 0;    ///< written by member 0 only
+    int memberZeroCore_ = -1;          ///< where member 0 started the current job; written by it only
     bool stopping_ = false;            ///< set before the last "job", which ends the workers
     std::atomic<bool> resting_{false}; ///< see rest(); cleared by run()
     PassSignal started_;               ///< member 0 has started job n
     std::vector<PassSignal> finished_; ///< member m has finished job n
     std::vector<PassSignal> arrived_;  ///< member m has reached its n-th barrier
     std::vector<MemberState> members_;
+    CoreSeparation cores_;
+    std::atomic<std::uint64_t> movesOffMemberZerosCore_{0};
     std::vector<std::thread> workers_;
 };
 

@@ -1,11 +1,13 @@
 // The thread team that runs the parallel force loops (Kernel/Parallel/ThreadTeam.h): every member
 // runs each job once, barriers order the members' writes, exceptions come out of run(), more
-// members than cores still finish, and idle workers sleep instead of spinning.
+// members than cores still finish, idle workers sleep instead of spinning, and a worker does not
+// stay on member 0's core.
 
 #include "Parallel/ThreadTeam.h"
 
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <time.h>
 
 #include <atomic>
@@ -23,6 +25,37 @@ double processCpuSeconds() {
     timespec now{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
     return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+/// Restores the calling thread's allowed cores when it goes out of scope.
+class AllowedCoresGuard {
+public:
+    AllowedCoresGuard() { sched_getaffinity(0, sizeof(original_), &original_); }
+    ~AllowedCoresGuard() { sched_setaffinity(0, sizeof(original_), &original_); }
+    AllowedCoresGuard(const AllowedCoresGuard&) = delete;
+    AllowedCoresGuard& operator=(const AllowedCoresGuard&) = delete;
+    const cpu_set_t& original() const { return original_; }
+
+private:
+    cpu_set_t original_{};
+};
+
+/// The lowest core in `cores`.
+int firstCore(const cpu_set_t& cores) {
+    for (int core = 0; core < CPU_SETSIZE; ++core) {
+        if (CPU_ISSET(core, &cores)) {
+            return core;
+        }
+    }
+    return -1;
+}
+
+/// Restricts the calling thread to `core` (the kernel moves it there before this returns).
+void runOnlyOn(int core) {
+    cpu_set_t only;
+    CPU_ZERO(&only);
+    CPU_SET(core, &only);
+    sched_setaffinity(0, sizeof(only), &only);
 }
 
 } // namespace
@@ -127,4 +160,58 @@ TEST(ThreadTeam, ARestingTeamSleepsAtOnceAndWakesForTheNextJob) {
     const double cpu = processCpuSeconds() - cpuBefore;
     EXPECT_EQ(runs.load(), 120);
     EXPECT_LT(cpu, 0.04);
+}
+
+TEST(ThreadTeam, AWorkerThatStartsAJobOnMemberZerosCoreMovesOffIt) {
+    // Linux at times wakes a worker on member 0's core and leaves both there for milliseconds
+    // (Parallel/CoreSeparation.h). Here the worker is put there on purpose: member 0 is held on one
+    // core, and in a job the worker restricts itself to that core too. At the start of the next job
+    // it must find itself there and move to another core, once.
+    const AllowedCoresGuard guard;
+    if (CPU_COUNT(&guard.original()) < 2) {
+        GTEST_SKIP() << "needs two cores";
+    }
+    const int shared = firstCore(guard.original());
+    ThreadTeam team(2);
+    runOnlyOn(shared);
+    int workerCoreBefore = -1;
+    team.run([&](unsigned member) {
+        if (member == 1) {
+            runOnlyOn(shared);
+            workerCoreBefore = sched_getcpu();
+        }
+    });
+    ASSERT_EQ(workerCoreBefore, shared);
+    const std::uint64_t movesBefore = team.movesOffMemberZerosCore();
+    int workerCoreAfter = -1;
+    team.run([&](unsigned member) {
+        if (member == 1) {
+            workerCoreAfter = sched_getcpu();
+        }
+    });
+    EXPECT_NE(workerCoreAfter, shared);
+    EXPECT_TRUE(CPU_ISSET(workerCoreAfter, &guard.original())) << "core " << workerCoreAfter;
+    EXPECT_EQ(team.movesOffMemberZerosCore() - movesBefore, 1u);
+}
+
+TEST(ThreadTeam, ATeamAllowedFewerCoresThanMembersSharesThemAndMovesNoWorker) {
+    // Made while member 0 may use one core only, the team has nowhere to move a worker to: its
+    // members share that core, finish their jobs, and no move is tried.
+    const AllowedCoresGuard guard;
+    const int only = firstCore(guard.original());
+    runOnlyOn(only);
+    ThreadTeam team(2);
+    std::atomic<int> runs{0};
+    int workerCore = -1;
+    for (int job = 0; job < 20; ++job) {
+        team.run([&](unsigned member) {
+            runs.fetch_add(1);
+            if (member == 1) {
+                workerCore = sched_getcpu();
+            }
+        });
+    }
+    EXPECT_EQ(runs.load(), 40);
+    EXPECT_EQ(workerCore, only);
+    EXPECT_EQ(team.movesOffMemberZerosCore(), 0u);
 }
