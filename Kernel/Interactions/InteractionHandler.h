@@ -95,6 +95,9 @@ public:
     void restThreads() { threadTeam_.rest(); }
     /// Wakes resting worker threads now (an empty job), ahead of the next force evaluation.
     void wakeThreads() { threadTeam_.wake(); }
+    /// How often a worker thread started a job on the core of the calling thread and moved off it
+    /// (ThreadTeam::movesOffMemberZerosCore).
+    std::uint64_t threadMovesOffCallersCore() const { return threadTeam_.movesOffMemberZerosCore(); }
     /// The particle ranges of the threads for the next force loop (ThreadRangeBalancer.h): thread t
     /// owns [ranges[t], ranges[t + 1]); moveAndComputeForces kicks and drifts by the same split.
     const std::vector<std::int64_t>& threadRanges(std::size_t particleCount) {

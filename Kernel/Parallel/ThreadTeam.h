@@ -53,8 +53,8 @@ public:
     /// Lets the workers sleep at once while they wait for the next job, instead of spinning and
     /// then yielding their cores for up to PassSignal::yieldSeconds: for a caller that knows the
     /// next job is far off, or that runs other thread teams meanwhile, so that idle workers do not
-    /// burn cores the other teams could use (whether this cures the small beds' slow turns in
-    /// interleaved benchmark runs is not settled: Performance.md, eighth and ninth sessions). The
+    /// burn cores the other teams could use (the small beds' slow turns in interleaved benchmark
+    /// runs were something else: a woken worker left on member 0's core, CoreSeparation.h). The
     /// next run() wakes them, and pays for it (70-200 us on the 2-core test machine).
     void rest() { resting_.store(true, std::memory_order_relaxed); }
 
@@ -104,6 +104,8 @@ public:
             team_->rest();
         }
     }
+    /// ThreadTeam::movesOffMemberZerosCore, or 0 without a team.
+    std::uint64_t movesOffMemberZerosCore() const { return team_ ? team_->movesOffMemberZerosCore() : 0; }
     /// Wakes resting workers now with an empty job, if there is a team, so that the next real job
     /// does not pay for their wake-up.
     void wake() {

@@ -251,8 +251,10 @@ enum class Stepping { single, quiet };
 /// Times one repeat of `steps` steps (of every bed of the size, in turn).
 void timeRepeat(SizeCase& size, std::size_t steps, Stepping stepping) {
     // Several beds, each with its own thread team, take turns in this process; a team that has
-    // just finished would spin and yield its cores for 2 ms and slow the next bed several times
-    // over (a single simulation never meets another team). So each team rests between its turns.
+    // just finished would spin and yield its cores for 2 ms beside the next bed's team (a single
+    // simulation never meets another team). So each team rests between its turns. (The small
+    // beds' several-fold slow turns on two threads were a woken worker left on member 0's core:
+    // Parallel/CoreSeparation.h.)
     // A size of one bed wakes its team untimed; the separate layouts' beds wake in turn, timed
     // (woken all at once, the later ones would yield beside the first).
     if (size.beds.size() == 1) {
@@ -431,6 +433,17 @@ int main(int argc, char** argv) {
         }
         for (const SizeCase& size : all) {
             printSize(size);
+        }
+        if (settings.threads > 1) {
+            std::printf("worker moved off member 0's core (per size, over its beds):");
+            for (const SizeCase& size : all) {
+                std::uint64_t moves = 0;
+                for (const auto& tiled : size.beds) {
+                    moves += tiled->interactions().threadMovesOffCallersCore();
+                }
+                std::printf(" %llu", static_cast<unsigned long long>(moves));
+            }
+            std::printf("\n");
         }
         printFlatness(all, repeats);
     } catch (const std::exception& error) {

@@ -580,7 +580,8 @@ int main(int argc, char** argv) {
             for (double share : run.bed->interactions().threadShares()) {
                 std::printf(" %.3f", share);
             }
-            std::printf("\n");
+            std::printf("; worker moved off member 0's core %llu times\n",
+                        static_cast<unsigned long long>(run.bed->interactions().threadMovesOffCallersCore()));
         }
     }
     if (checksum == 12345.0) {
