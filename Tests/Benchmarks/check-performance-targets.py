@@ -11,7 +11,9 @@ the range over the rounds, and a target counts as met in a round when that round
 it. Everything the benchmarks print goes to a log next to the table.
 
 Default (about 5 minutes on the 2-core machine): one thread (core 0), two threads against one,
-the moving wall against the settled bed (core 0), and the thread-independence tests.
+the moving wall against the settled bed (core 0), and the thread-independence tests. Before the
+first round and after the last, host-gaps-benchmark measures for 2 s how much of the cores the
+machine takes away (a line below the table, no target: the two-thread figures depend on it).
 --lammps adds the LAMMPS comparison (Tests/Benchmarks/lammps; installs Debian's lammps if missing;
 about 3 minutes); --scaling adds the scaling benchmark from 1e3 to 1e6 grains on one and two
 threads (flat cost and memory; about 10 minutes, 1.2 GB). Exit code 1 if a target is missed in
@@ -31,6 +33,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 BENCHMARKS = os.path.join(ROOT, "build", "release", "Tests", "Benchmarks")
 SETTLED = os.path.join(BENCHMARKS, "settled-bed-benchmark")
 SCALING = os.path.join(BENCHMARKS, "scaling-benchmark")
+HOST_GAPS = os.path.join(BENCHMARKS, "host-gaps-benchmark")
 LAMMPS_SCRIPT = os.path.join(ROOT, "Tests", "Benchmarks", "lammps", "run-lammps-comparison.sh")
 SCALING_SIZES = "0,1,3,10,32,100,316"  # bed copies: 1000 to 1.0e6 grains
 
@@ -71,6 +74,14 @@ def scaling_figures(output):
     rows = [line.split() for line in output.splitlines() if re.match(r"^\s+\d+\s+\S+\s", line)]
     rows = [fields for fields in rows if len(fields) == 13]
     return flatness, max(max(float(f[5]), float(f[12])) for f in rows)
+
+
+def host_gaps_line(output):
+    """host-gaps-benchmark's per-core and either-core losses in one phrase."""
+    cores = re.findall(r"^core (\d+): lost (\S+) %", output, re.M)
+    either = re.search(r"^lost on either core: (\S+) %", output, re.M)
+    per_core = ", ".join(f"core {core} {lost} %" for core, lost in cores)
+    return f"{per_core}, either core {either.group(1) if either else '?'} %"
 
 
 def last_rate(output):
@@ -117,7 +128,7 @@ def main():
     args = parser.parse_args()
     if args.rounds < 1:
         parser.error("--rounds must be at least 1")
-    for binary in (SETTLED, SCALING):
+    for binary in (SETTLED, SCALING, HOST_GAPS):
         if not os.access(binary, os.X_OK):
             sys.exit(f"error: {binary} not found; build first: cmake --preset release && cmake --build --preset release")
 
@@ -145,6 +156,7 @@ def main():
     print(f"measuring in {work} (log: {sitting.log.name})", flush=True)
     sitting.run([SETTLED, "--steps", "10", "--repeats", "1"])
 
+    host_gaps = [host_gaps_line(sitting.run([HOST_GAPS, "--seconds", "2"]))]
     for r in range(args.rounds):
         print(f"round {r + 1} of {args.rounds}: one thread, two threads, moving wall", flush=True)
         medians = variant_medians(sitting.run(
@@ -162,6 +174,8 @@ def main():
         moving = last_rate(sitting.run([SETTLED, "--steps", "3000", "--repeats", "4", "--wall-velocity", "0.1"],
                                        pin_core=0))
         moving_wall.values.append(moving / settled)
+
+    host_gaps.append(host_gaps_line(sitting.run([HOST_GAPS, "--seconds", "2"])))
 
     if args.lammps:
         print("LAMMPS comparison", flush=True)
@@ -200,6 +214,8 @@ def main():
     lines += [t.row() for t in targets]
     lines.append(f"| results independent of the thread count (bitwise; `ctest -R \"ThreadIndependence|QuietSteps\"`) | "
                  f"{summary.group(0) if summary else 'no tests ran'} | | {'met' if independent else '**missed**'} |")
+    lines += ["", f"Time the machine took from the cores (host-gaps-benchmark, 2 s, gaps over 20 us), before the "
+              f"rounds: {host_gaps[0]}; after them: {host_gaps[1]}."]
     table = "\n".join(lines) + "\n"
     print()
     print(table)
