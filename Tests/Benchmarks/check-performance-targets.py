@@ -185,7 +185,10 @@ def main():
     if args.scaling:
         for threads in (1, 2):
             print(f"scaling, {threads} thread(s)", flush=True)
-            output = sitting.run([SCALING, "--copies", SCALING_SIZES, "--steps", "100", "--repeats", "3",
+            # Five interleaved rounds, not three: the flatness takes the median over the rounds of
+            # each size's cost against its round's median, and of three rounds two noisy ones
+            # decided it (Performance.md, tenth session, run 7).
+            output = sitting.run([SCALING, "--copies", SCALING_SIZES, "--steps", "100", "--repeats", "5",
                                   "--sort-interval", "100000", "--interleave", "--threads", str(threads)],
                                  pin_core=0 if threads == 1 else None)
             flatness, bytes_per_particle = scaling_figures(output)
