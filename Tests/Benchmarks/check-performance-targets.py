@@ -16,7 +16,7 @@ first round and after the last, host-gaps-benchmark measures for 2 s how much of
 machine takes away (a line below the table, no target: the two-thread figures depend on it).
 --lammps adds the LAMMPS comparison (Tests/Benchmarks/lammps; installs Debian's lammps if missing;
 about 3 minutes); --scaling adds the scaling benchmark from 1e3 to 1e6 grains on one and two
-threads (flat cost and memory; about 10 minutes, 1.2 GB). Exit code 1 if a target is missed in
+threads (flat cost and memory; about 3 minutes, 1.2 GB). Exit code 1 if a target is missed in
 the median of its rounds, 2 on bad usage or a failed benchmark.
 """
 
