@@ -290,7 +290,8 @@ void InteractionHandler::sumWallForces(WallHandler& walls) const {
     // Each wall's total from its block sums (WallBlockSums.h), in block order whatever the threads.
     for (std::size_t w = 0; w < walls.size(); ++w) {
         walls[w].resetForce();
-        walls[w].addForce(wallSums_[w].totalForce(), wallSums_[w].totalTorque());
+        const WallSum total = wallSums_[w].total();
+        walls[w].addForce(total.force, total.torque);
     }
 }
 

@@ -119,14 +119,8 @@ void InteractionHandler::addWallBlocksToRunningTotals(unsigned team, std::int64_
     const auto endBlock = static_cast<std::size_t>((end + wallSumBlock - 1) / wallSumBlock);
     std::vector<WallSum>& totals = scratch_[team].wallTotals;
     for (std::size_t w = 0; w < totals.size(); ++w) {
-        // As WallBlockSums::totalForce: from zero, adding the blocks in order.
-        WallSum total = lower != nullptr ? (*lower)[w] : WallSum{};
-        const WallBlockSums& sums = wallSums_[w];
-        for (std::size_t b = firstBlock; b < endBlock; ++b) {
-            total.force += sums.block[b].force;
-            total.torque += sums.block[b].torque;
-        }
-        totals[w] = total;
+        // From zero in the first range, then range by range: the serial total's sums in its order.
+        totals[w] = wallSums_[w].addBlocks(lower != nullptr ? (*lower)[w] : WallSum{}, firstBlock, endBlock);
     }
     wallTotalsReady_[team].raise(pass);
 }

@@ -39,22 +39,18 @@ struct WallBlockSums {
         block.resize((particleCount + wallSumBlock - 1) / wallSumBlock);
     }
 
-    /// The wall's total force: the blocks' sums in block order.
-    Vec3 totalForce() const {
-        Vec3 total = Vec3::Zero();
-        for (const WallSum& sum : block) {
-            total += sum.force;
+    /// `start` plus the sums of blocks [firstBlock, endBlock), added in block order: the one way
+    /// every loop adds blocks up, so that the serial total and the threads' running totals
+    /// (ParallelForces.cpp) are the same sums in the same order.
+    WallSum addBlocks(WallSum start, std::size_t firstBlock, std::size_t endBlock) const {
+        for (std::size_t b = firstBlock; b < endBlock; ++b) {
+            start.force += block[b].force;
+            start.torque += block[b].torque;
         }
-        return total;
+        return start;
     }
-    /// The wall's total torque about its origin, summed the same way.
-    Vec3 totalTorque() const {
-        Vec3 total = Vec3::Zero();
-        for (const WallSum& sum : block) {
-            total += sum.torque;
-        }
-        return total;
-    }
+    /// The wall's total force and torque (about its origin): all blocks from zero.
+    WallSum total() const { return addBlocks(WallSum{}, 0, block.size()); }
 };
 
 /// One thread's sums of one wall's contacts for its particles [begin, end) (begin a multiple of
