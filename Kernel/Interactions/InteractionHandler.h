@@ -367,6 +367,22 @@ private:
     void computeForcesOfRange(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                               const Vec3& gravity, double timeStep, unsigned team,
                               const ParticleRangeAction& afterForces, const ThreadStepEnds& ends);
+    /// 1. of ParallelForces.cpp: the pairs from rows below `begin` into [begin, end), into the buffers.
+    template <bool Friction>
+    void storeCrossingPairs(ParticleHandler& particles, const SpeciesHandler& species, double timeStep,
+                            std::int64_t begin, std::int64_t end, PairContactBlock& block);
+    /// 2a. of ParallelForces.cpp: m g plus the buffered pairs from below `begin` for [begin, incomingEnd).
+    template <bool Friction>
+    void startForcesWithCrossingPairs(ParticleHandler& particles, const Vec3& gravity, std::int64_t begin,
+                                      std::int64_t incomingEnd);
+    /// 2b.-2c. of ParallelForces.cpp: one chunk's rows and wall contacts, pairs with partners from
+    /// `bufferedFrom` on taken from the buffers, `waitForBuffers()` called before row `waitRow`.
+    template <bool Friction, class WaitForBuffers>
+    void computeChunkOfRange(ParticleHandler& particles, const WallHandler& walls,
+                             const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                             unsigned team, std::int64_t chunkBegin, std::int64_t chunkEnd,
+                             std::int64_t bufferedFrom, std::int64_t waitRow, std::int64_t& withGravity,
+                             WaitForBuffers&& waitForBuffers);
     void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     /// The law of every particle pair if all particles are of one species (commonSpecies_), else null.

@@ -331,16 +331,13 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
     return true;
 }
 
-// The work of one thread, in its own function so that the compiler sees the arrays through local
-// pointers rather than through the variables the job lambda captures (which it would reload
-// after every store). It runs as the caller's thread-team job and waits for the other threads only
-// through their signals.
+// 1. The crossing pairs into [begin, end): the pairs whose row lies below `begin` (within the
+// lists' reach) and whose partner lies in [begin, end), evaluated into the per-pair buffers, their
+// springs advanced.
 template <bool Friction>
-void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHandler& walls,
-                                              const SpeciesHandler& species, const Vec3& gravity,
-                                              double timeStep, unsigned team,
-                                              const ParticleRangeAction& afterForces,
-                                              const ThreadStepEnds& ends) {
+void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const SpeciesHandler& species,
+                                            double timeStep, std::int64_t begin, std::int64_t end,
+                                            PairContactBlock& block) {
     const Vec3* const position = particles.position.data();
     const double* const radius = particles.radius.data();
     const std::uint32_t* const rowStart = pairs_.rowStart.data();
@@ -352,239 +349,281 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
     std::uint8_t* const pairTouching = pairTouching_.data();
+    auto storeBlock = [&]() {
+        if (block.count == 0) {
+            return;
+        }
+        evaluatePairBlock(block, commonLaw, Friction, timeStep);
+        for (std::size_t k = 0; k < block.count; ++k) {
+            const std::uint32_t e = block.entry[k];
+            pairForce[e] = Vec3(block.forceX[k], block.forceY[k], block.forceZ[k]);
+            if constexpr (Friction) {
+                pairTorqueOnFirst[e] = Vec3(block.torqueIX[k], block.torqueIY[k], block.torqueIZ[k]);
+                pairTorqueOnSecond[e] = Vec3(block.torqueJX[k], block.torqueJY[k], block.torqueJZ[k]);
+                spring[e] = Vec3(block.springX[k], block.springY[k], block.springZ[k]);
+            }
+        }
+        block.count = 0;
+    };
+    block.count = 0;
+    const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
+    for (std::int64_t index = std::max<std::int64_t>(0, begin - reach); index < begin; ++index) {
+        const auto i = static_cast<std::uint32_t>(index);
+        // A row's partners are sorted: those in [begin, end) follow those below it and precede
+        // those above it. Search from the end (most rows have none here).
+        std::uint32_t crossingStart = rowStart[i + 1];
+        while (crossingStart > rowStart[i] && partner[crossingStart - 1] >= begin) {
+            --crossingStart;
+        }
+        if (crossingStart == rowStart[i + 1] || partner[crossingStart] >= end) {
+            continue;
+        }
+        const Vec3 xi = position[i];
+        const RowParticle row(particles, i);
+        for (std::uint32_t e = crossingStart; e < rowStart[i + 1] && partner[e] < end; ++e) {
+            const std::uint32_t j = partner[e];
+            const Vec3 separation = xi - position[j];
+            const double distanceSquared = separation.squaredNorm();
+            const double radiusSum = row.radius + radius[j];
+            const bool touching = distanceSquared < radiusSum * radiusSum;
+            pairTouching[e] = touching ? 1 : 0;
+            if (!touching) {
+                if constexpr (Friction) {
+                    spring[e].setZero();
+                }
+                continue;
+            }
+            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, reducedMass[e],
+                                 spring[e]);
+            if (block.full()) {
+                storeBlock();
+            }
+        }
+    }
+    storeBlock();
+}
+
+// 2a. Each particle of [begin, incomingEnd) starts from m g plus the buffered contributions of
+// the rows below `begin` (the pairs of 1.), in the order of those rows.
+template <bool Friction>
+void InteractionHandler::startForcesWithCrossingPairs(ParticleHandler& particles, const Vec3& gravity,
+                                                      std::int64_t begin, std::int64_t incomingEnd) {
+    const Vec3* const pairForce = pairForce_.data();
+    const Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
+    const std::uint8_t* const pairTouching = pairTouching_.data();
     const std::uint32_t* const incomingStart = incomingStart_.data();
     const std::uint32_t* const incomingPair = incomingPair_.data();
     const std::uint32_t* const incomingRow = incomingRow_.data();
     Vec3* const force = particles.force.data();
     Vec3* const torque = particles.torque.data();
-    {
-        // The balancer is given this thread's work from here on, without its wait in 2b.
-        const double workStart = wallClockSeconds();
-        const std::vector<std::int64_t>& ranges = balancer_.currentRanges();
-        const auto teams = static_cast<unsigned>(ranges.size() - 1);
-        const std::uint64_t pass = forcePass_;
-        const std::int64_t begin = ranges[team];
-        const std::int64_t end = ranges[team + 1];
-        PairContactBlock& block = scratch_[team].pairs;
-        DisplacementCheck nextMoved; // the next step's move, if done here (ends.kickAndMoveAhead)
-
-        // 1. The crossing pairs into this range, into the per-pair buffers.
-        auto storeCrossing = [&]() {
-            if (block.count == 0) {
-                return;
-            }
-            evaluatePairBlock(block, commonLaw, Friction, timeStep);
-            for (std::size_t k = 0; k < block.count; ++k) {
-                const std::uint32_t e = block.entry[k];
-                pairForce[e] = Vec3(block.forceX[k], block.forceY[k], block.forceZ[k]);
+    for (std::int64_t row = begin; row < incomingEnd; ++row) {
+        const auto p = static_cast<std::uint32_t>(row);
+        Vec3 sum = particles.mass[p] * gravity;
+        Vec3 torqueSum = Vec3::Zero();
+        for (std::uint32_t k = incomingStart[p]; k < incomingStart[p + 1] && incomingRow[k] < begin; ++k) {
+            const std::uint32_t e = incomingPair[k];
+            if (pairTouching[e]) {
+                sum -= pairForce[e];
                 if constexpr (Friction) {
-                    pairTorqueOnFirst[e] = Vec3(block.torqueIX[k], block.torqueIY[k], block.torqueIZ[k]);
-                    pairTorqueOnSecond[e] = Vec3(block.torqueJX[k], block.torqueJY[k], block.torqueJZ[k]);
-                    spring[e] = Vec3(block.springX[k], block.springY[k], block.springZ[k]);
-                }
-            }
-            block.count = 0;
-        };
-        block.count = 0;
-        // Only rows within the list's longest reach below the range can have a partner in it.
-        const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
-        for (std::int64_t index = std::max<std::int64_t>(0, begin - reach); index < begin; ++index) {
-            const auto i = static_cast<std::uint32_t>(index);
-            // A row's partners are sorted: those in this range follow those below it and precede
-            // those above it. Search from the end (most rows have none here).
-            std::uint32_t crossingStart = rowStart[i + 1];
-            while (crossingStart > rowStart[i] && partner[crossingStart - 1] >= begin) {
-                --crossingStart;
-            }
-            if (crossingStart == rowStart[i + 1] || partner[crossingStart] >= end) {
-                continue;
-            }
-            const Vec3 xi = position[i];
-            const RowParticle row(particles, i);
-            for (std::uint32_t e = crossingStart; e < rowStart[i + 1] && partner[e] < end; ++e) {
-                const std::uint32_t j = partner[e];
-                const Vec3 separation = xi - position[j];
-                const double distanceSquared = separation.squaredNorm();
-                const double radiusSum = row.radius + radius[j];
-                const bool touching = distanceSquared < radiusSum * radiusSum;
-                pairTouching[e] = touching ? 1 : 0;
-                if (!touching) {
-                    if constexpr (Friction) {
-                        spring[e].setZero();
-                    }
-                    continue;
-                }
-                appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation,
-                                     reducedMass[e], spring[e]);
-                if (block.full()) {
-                    storeCrossing();
+                    torqueSum += pairTorqueOnSecond[e];
                 }
             }
         }
-        storeCrossing();
-        crossingReady_[team].raise(pass);
+        force[p] = sum;
+        torque[p] = torqueSum;
+    }
+}
 
-        // 2a. Gravity and the crossing contributions from lower ranges. Only the particles within
-        // the list's longest reach above the range's start can have any.
-        const std::int64_t incomingEnd = begin == 0 ? begin : std::min(end, begin + reach);
-        for (std::int64_t row = begin; row < incomingEnd; ++row) {
-            const auto p = static_cast<std::uint32_t>(row);
-            Vec3 sum = particles.mass[p] * gravity;
-            Vec3 torqueSum = Vec3::Zero();
-            for (std::uint32_t k = incomingStart[p]; k < incomingStart[p + 1] && incomingRow[k] < begin;
-                 ++k) {
-                const std::uint32_t e = incomingPair[k];
+// 2b-2c. The rows of one chunk [chunkBegin, chunkEnd) of a range, then the chunk's wall contacts,
+// wall by wall; its forces are then final. Pairs whose partner lies at or beyond `bufferedFrom`
+// (a later range's, or paired steps' boundary rows) take their results from the buffers, in row
+// order; `waitForBuffers` is called before row `waitRow`, the first that can have such pairs.
+// Gravity is set from `withGravity` on, up to the reach beyond the chunk and below `bufferedFrom`.
+template <bool Friction, class WaitForBuffers>
+void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const WallHandler& walls,
+                                             const SpeciesHandler& species, const Vec3& gravity,
+                                             double timeStep, unsigned team, std::int64_t chunkBegin,
+                                             std::int64_t chunkEnd, std::int64_t bufferedFrom,
+                                             std::int64_t waitRow, std::int64_t& withGravity,
+                                             WaitForBuffers&& waitForBuffers) {
+    const Vec3* const position = particles.position.data();
+    const double* const radius = particles.radius.data();
+    const std::uint32_t* const rowStart = pairs_.rowStart.data();
+    const std::uint32_t* const partner = pairs_.partner.data();
+    Vec3* const spring = pairs_.spring.data();
+    const double* const reducedMass = pairs_.reducedMass.data();
+    const LinearViscoelasticFrictionLaw* const commonLaw = commonPairLaw(species);
+    const Vec3* const pairForce = pairForce_.data();
+    const Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
+    const std::uint8_t* const pairTouching = pairTouching_.data();
+    Vec3* const force = particles.force.data();
+    Vec3* const torque = particles.torque.data();
+    PairContactBlock& block = scratch_[team].pairs;
+    const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
+
+    // A buffered pair takes a slot too, so that the block adds everything to i in row order; its
+    // results are copied in after the block is evaluated.
+    std::size_t bufferedSlots[PairContactBlock::capacity];
+    std::size_t bufferedCount = 0;
+    auto addBlock = [&]() {
+        if (block.count == 0) {
+            return;
+        }
+        evaluatePairBlock(block, commonLaw, Friction, timeStep);
+        for (std::size_t b = 0; b < bufferedCount; ++b) {
+            const std::size_t k = bufferedSlots[b];
+            const std::uint32_t e = block.entry[k];
+            block.forceX[k] = pairForce[e].x();
+            block.forceY[k] = pairForce[e].y();
+            block.forceZ[k] = pairForce[e].z();
+            if constexpr (Friction) {
+                block.torqueIX[k] = pairTorqueOnFirst[e].x();
+                block.torqueIY[k] = pairTorqueOnFirst[e].y();
+                block.torqueIZ[k] = pairTorqueOnFirst[e].z();
+                block.springX[k] = spring[e].x(); // already advanced in 1.
+                block.springY[k] = spring[e].y();
+                block.springZ[k] = spring[e].z();
+            }
+        }
+        bufferedCount = 0;
+        addPairBlock<Friction, true>(block, particles, spring);
+    };
+    block.count = 0;
+    for (const std::int64_t reached = std::min(bufferedFrom, chunkEnd + reach); withGravity < reached;
+         ++withGravity) {
+        const auto p = static_cast<std::uint32_t>(withGravity);
+        force[p] = particles.mass[p] * gravity;
+        torque[p].setZero();
+    }
+    // With the branch-free pair loop, the rows below waitRow, whose partners all lie below
+    // bufferedFrom, take the serial one (InteractionHandler.cpp); the rest buffer, below.
+    const std::int64_t plainEnd =
+        activePairLoop_ == PairLoop::branchFree ? std::clamp(waitRow, chunkBegin, chunkEnd) : chunkBegin;
+    computePairForcesBranchFree<Friction>(particles, species, timeStep,
+                                          static_cast<std::uint32_t>(chunkBegin),
+                                          static_cast<std::uint32_t>(plainEnd), block);
+    for (std::int64_t index = plainEnd; index < chunkEnd; ++index) {
+        if (index == waitRow) {
+            waitForBuffers();
+        }
+        const auto i = static_cast<std::uint32_t>(index);
+        const Vec3 xi = position[i];
+        const RowParticle row(particles, i);
+        for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
+            const std::uint32_t j = partner[e];
+            if (j >= bufferedFrom) {
                 if (pairTouching[e]) {
-                    sum -= pairForce[e];
-                    if constexpr (Friction) {
-                        torqueSum += pairTorqueOnSecond[e];
+                    // Any inputs will do for this slot's lanes: its results are replaced.
+                    stagePair(block, i, j, e, Vec3(1, 0, 0));
+                    if (commonLaw == nullptr) {
+                        block.law.laws[block.count] =
+                            &species.pairLaw(particles.species[i], particles.species[j]);
                     }
-                }
-            }
-            force[p] = sum;
-            torque[p] = torqueSum;
-        }
-
-        // 2b. The rows in order. A buffered crossing pair takes a slot too, so that the block adds
-        // everything to i in row order; its results are copied in after the block is evaluated.
-        std::size_t bufferedSlots[PairContactBlock::capacity];
-        std::size_t bufferedCount = 0;
-        auto addBlock = [&]() {
-            if (block.count == 0) {
-                return;
-            }
-            evaluatePairBlock(block, commonLaw, Friction, timeStep);
-            for (std::size_t b = 0; b < bufferedCount; ++b) {
-                const std::size_t k = bufferedSlots[b];
-                const std::uint32_t e = block.entry[k];
-                block.forceX[k] = pairForce[e].x();
-                block.forceY[k] = pairForce[e].y();
-                block.forceZ[k] = pairForce[e].z();
-                if constexpr (Friction) {
-                    block.torqueIX[k] = pairTorqueOnFirst[e].x();
-                    block.torqueIY[k] = pairTorqueOnFirst[e].y();
-                    block.torqueIZ[k] = pairTorqueOnFirst[e].z();
-                    block.springX[k] = spring[e].x(); // already advanced in phase 1
-                    block.springY[k] = spring[e].y();
-                    block.springZ[k] = spring[e].z();
-                }
-            }
-            bufferedCount = 0;
-            addPairBlock<Friction, true>(block, particles, spring);
-        };
-        // The rows from waitRow on can have partners in later ranges: before them, this thread
-        // waits for those ranges' crossing pairs (the time waited is not this range's work).
-        const std::int64_t waitRow = std::max(begin, end - reach);
-        double waited = 0.0;
-        auto waitForLaterRanges = [&]() {
-            const double waitStart = wallClockSeconds();
-            for (unsigned later = team + 1; later < teams && ranges[later] < end + reach; ++later) {
-                crossingReady_[later].waitFor(pass);
-            }
-            waited = wallClockSeconds() - waitStart;
-        };
-        // In chunks, as on one thread (InteractionHandler.cpp): a chunk's rows, then its wall
-        // contacts and its kick. The rows from incomingEnd on get gravity just ahead of the rows
-        // that can reach them (partners in later ranges are buffered, not added here), unless
-        // every particle's m g and zero torque are set already: by the last step's loop, moving
-        // ahead (kickAndStartNextStepParticleRange), or by this step's moves
-        // (DisplacementCheck::forcesStarted).
-        block.count = 0;
-        std::int64_t withGravity = ends.forcesStarted ? end : incomingEnd;
-        bool wallTotalsAdded = !ends.sumWallTotals; // 3., below
-        for (std::int64_t chunkBegin = begin; chunkBegin < end; chunkBegin += forceChunk_) {
-            const std::int64_t chunkEnd = std::min<std::int64_t>(end, chunkBegin + forceChunk_);
-            for (const std::int64_t reached = std::min(end, chunkEnd + reach); withGravity < reached;
-                 ++withGravity) {
-                const auto p = static_cast<std::uint32_t>(withGravity);
-                force[p] = particles.mass[p] * gravity;
-                torque[p].setZero();
-            }
-            // With the branch-free pair loop, the rows below waitRow, whose partners all lie in this
-            // range, take the serial one (InteractionHandler.cpp); the rest wait and buffer, below.
-            const std::int64_t plainEnd = activePairLoop_ == PairLoop::branchFree
-                                              ? std::clamp(waitRow, chunkBegin, chunkEnd)
-                                              : chunkBegin;
-            computePairForcesBranchFree<Friction>(particles, species, timeStep,
-                                                  static_cast<std::uint32_t>(chunkBegin),
-                                                  static_cast<std::uint32_t>(plainEnd), block);
-            for (std::int64_t index = plainEnd; index < chunkEnd; ++index) {
-                if (index == waitRow) {
-                    waitForLaterRanges();
-                }
-                const auto i = static_cast<std::uint32_t>(index);
-                const Vec3 xi = position[i];
-                const RowParticle row(particles, i);
-                for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
-                    const std::uint32_t j = partner[e];
-                    if (j >= end) {
-                        if (pairTouching[e]) {
-                            // Any inputs will do for this slot's lanes: its results are replaced.
-                            stagePair(block, i, j, e, Vec3(1, 0, 0));
-                            if (commonLaw == nullptr) {
-                                block.law.laws[block.count] =
-                                    &species.pairLaw(particles.species[i], particles.species[j]);
-                            }
-                            block.updatesPartner[block.count] = 0;
-                            bufferedSlots[bufferedCount++] = block.count++;
-                            if (block.full()) {
-                                addBlock();
-                            }
-                        }
-                        continue;
-                    }
-                    const Vec3 separation = xi - position[j];
-                    const double distanceSquared = separation.squaredNorm();
-                    const double radiusSum = row.radius + radius[j];
-                    if (distanceSquared >= radiusSum * radiusSum) {
-                        if constexpr (Friction) {
-                            spring[e].setZero();
-                        }
-                        continue;
-                    }
-                    block.updatesPartner[block.count] = 1;
-                    appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation,
-                                         reducedMass[e], spring[e]);
+                    block.updatesPartner[block.count] = 0;
+                    bufferedSlots[bufferedCount++] = block.count++;
                     if (block.full()) {
                         addBlock();
                     }
                 }
+                continue;
             }
-            addBlock();
+            const Vec3 separation = xi - position[j];
+            const double distanceSquared = separation.squaredNorm();
+            const double radiusSum = row.radius + radius[j];
+            if (distanceSquared >= radiusSum * radiusSum) {
+                if constexpr (Friction) {
+                    spring[e].setZero();
+                }
+                continue;
+            }
+            block.updatesPartner[block.count] = 1;
+            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, reducedMass[e],
+                                 spring[e]);
+            if (block.full()) {
+                addBlock();
+            }
+        }
+    }
+    addBlock();
+    computeWallForcesOfRange<Friction>(particles, walls, species, timeStep,
+                                       static_cast<std::uint32_t>(chunkBegin),
+                                       static_cast<std::uint32_t>(chunkEnd), scratch_[team].walls);
+}
 
-            // 2c. The chunk's wall contacts, wall by wall. Its forces are then final: no other
-            // thread and no later row adds to them any more.
-            computeWallForcesOfRange<Friction>(particles, walls, species, timeStep,
-                                               static_cast<std::uint32_t>(chunkBegin),
-                                               static_cast<std::uint32_t>(chunkEnd), scratch_[team].walls);
-            // 3. for the first range, whose totals wait for no other: before its last kick, so
-            // that the next range need not wait for that kick's stores too.
-            if (team == 0 && chunkEnd == end && !wallTotalsAdded) {
-                addWallBlocksToRunningTotals(team, begin, end, pass);
-                wallTotalsAdded = true;
-            }
-            // Then the second half kick, or in a quiet job also the next step's first half kick
-            // and drift: no other thread reads the chunk's particles any more (the rows that the
-            // later ranges' crossing pairs read lie at or beyond waitRow, whose wait has passed).
-            if (ends.kickAndMoveAhead) {
-                nextMoved.include((*ends.kickAndMoveAhead)(static_cast<std::size_t>(chunkBegin),
-                                                           static_cast<std::size_t>(chunkEnd), nullptr));
-            } else if (afterForces) {
-                afterForces(static_cast<std::size_t>(chunkBegin), static_cast<std::size_t>(chunkEnd));
-            }
+// The work of one thread in one step, 1.-3. of the file comment. It runs as the caller's
+// thread-team job and waits for the other threads only through their signals.
+template <bool Friction>
+void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHandler& walls,
+                                              const SpeciesHandler& species, const Vec3& gravity,
+                                              double timeStep, unsigned team,
+                                              const ParticleRangeAction& afterForces,
+                                              const ThreadStepEnds& ends) {
+    // The balancer is given this thread's work from here on, without its wait in 2b.
+    const double workStart = wallClockSeconds();
+    const std::vector<std::int64_t>& ranges = balancer_.currentRanges();
+    const auto teams = static_cast<unsigned>(ranges.size() - 1);
+    const std::uint64_t pass = forcePass_;
+    const std::int64_t begin = ranges[team];
+    const std::int64_t end = ranges[team + 1];
+    const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
+    DisplacementCheck nextMoved; // the next step's move, if done here (ends.kickAndMoveAhead)
+
+    storeCrossingPairs<Friction>(particles, species, timeStep, begin, end, scratch_[team].pairs);
+    crossingReady_[team].raise(pass);
+    // Only the particles within the list's longest reach above the range's start can have
+    // crossing contributions.
+    const std::int64_t incomingEnd = begin == 0 ? begin : std::min(end, begin + reach);
+    startForcesWithCrossingPairs<Friction>(particles, gravity, begin, incomingEnd);
+
+    // The rows from waitRow on can have partners in later ranges: before them, this thread waits
+    // for those ranges' crossing pairs (the time waited is not this range's work).
+    const std::int64_t waitRow = std::max(begin, end - reach);
+    double waited = 0.0;
+    auto waitForLaterRanges = [&]() {
+        const double waitStart = wallClockSeconds();
+        for (unsigned later = team + 1; later < teams && ranges[later] < end + reach; ++later) {
+            crossingReady_[later].waitFor(pass);
         }
-        if (waitRow == end) {
-            waitForLaterRanges(); // an empty range
-        }
-        if (ends.kickAndMoveAhead) {
-            scratch_[team].moved[1 - ends.parity] = nextMoved;
-        }
-        balancer_.record(team, wallClockSeconds() - workStart - waited);
-        // 3. This range's wall sums onto the lower ranges' (its wait is not this range's work),
-        // unless nothing reads this step's or the first range did so above.
-        if (!wallTotalsAdded) {
+        waited = wallClockSeconds() - waitStart;
+    };
+    // In chunks, as on one thread (InteractionHandler.cpp): a chunk's rows, then its wall contacts
+    // and its kick. The rows from incomingEnd on get gravity just ahead of the rows that can reach
+    // them, unless every particle's m g and zero torque are set already: by the last step's loop,
+    // moving ahead (kickAndStartNextStepParticleRange), or by this step's moves
+    // (DisplacementCheck::forcesStarted).
+    std::int64_t withGravity = ends.forcesStarted ? end : incomingEnd;
+    bool wallTotalsAdded = !ends.sumWallTotals; // 3., below
+    for (std::int64_t chunkBegin = begin; chunkBegin < end; chunkBegin += forceChunk_) {
+        const std::int64_t chunkEnd = std::min<std::int64_t>(end, chunkBegin + forceChunk_);
+        computeChunkOfRange<Friction>(particles, walls, species, gravity, timeStep, team, chunkBegin,
+                                      chunkEnd, end, waitRow, withGravity, waitForLaterRanges);
+        // 3. for the first range, whose totals wait for no other: before its last kick, so that
+        // the next range need not wait for that kick's stores too.
+        if (team == 0 && chunkEnd == end && !wallTotalsAdded) {
             addWallBlocksToRunningTotals(team, begin, end, pass);
+            wallTotalsAdded = true;
         }
+        // Then the second half kick, or in a quiet job also the next step's first half kick and
+        // drift: no other thread reads the chunk's particles any more (the rows that the later
+        // ranges' crossing pairs read lie at or beyond waitRow, whose wait has passed).
+        if (ends.kickAndMoveAhead) {
+            nextMoved.include((*ends.kickAndMoveAhead)(static_cast<std::size_t>(chunkBegin),
+                                                       static_cast<std::size_t>(chunkEnd), nullptr));
+        } else if (afterForces) {
+            afterForces(static_cast<std::size_t>(chunkBegin), static_cast<std::size_t>(chunkEnd));
+        }
+    }
+    if (waitRow == end) {
+        waitForLaterRanges(); // an empty range
+    }
+    if (ends.kickAndMoveAhead) {
+        scratch_[team].moved[1 - ends.parity] = nextMoved;
+    }
+    balancer_.record(team, wallClockSeconds() - workStart - waited);
+    // 3. This range's wall sums onto the lower ranges' (its wait is not this range's work), unless
+    // nothing reads this step's or the first range did so above.
+    if (!wallTotalsAdded) {
+        addWallBlocksToRunningTotals(team, begin, end, pass);
     }
 }
 
