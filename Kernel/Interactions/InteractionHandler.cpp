@@ -2,9 +2,9 @@
 
 #include "Interactions/ContactBlocks.h"
 #include "Interactions/NumericalInstability.h"
+#include "Parallel/WallClock.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -273,14 +273,12 @@ void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const Wa
 
 InteractionHandler::PairLoopTiming InteractionHandler::startPairLoop() {
     activePairLoop_ = pairLoop_.next();
-    const double now =
-        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    const double now = wallClockSeconds();
     return {now, rebuildCount_};
 }
 
 void InteractionHandler::finishPairLoop(const PairLoopTiming& timing, unsigned steps) {
-    const double now =
-        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    const double now = wallClockSeconds();
     for (unsigned k = 0; k < steps; ++k) {
         pairLoop_.record((now - timing.start) / steps, rebuildCount_ != timing.rebuilds);
     }
@@ -412,7 +410,8 @@ void InteractionHandler::moveAndComputeForcesForSteps(std::uint64_t steps, Parti
                              boundary.nextStepStill && boundary.nextStepStill() && pairLoop_.sameLoopFor(2);
         const DisplacementCheck moved = moveAndUpdateLists(particles, walls, timeStep, renumber, move);
         const PairLoopTiming timing = startPairLoop();
-        if (mayPair && listsHoldForNextStep(particles, walls, moved, timeStep)) {
+        if (mayPair &&
+            listsHoldForNextStep(particles, walls, scratch_.front().displacementBound, moved, timeStep)) {
             computePairedSteps(particles, walls, species, timeStep, kickAndMoveAhead);
             finishPairLoop(timing, 2);
             boundary.finishStep();

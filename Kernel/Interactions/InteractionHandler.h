@@ -22,6 +22,7 @@
 #include <exception>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace janssen {
@@ -295,7 +296,11 @@ private:
     /// True if the lists will hold for the step after the one just decided on, by the margin of
     /// setPairedStepsMargin, given that step's move `moved` (paired steps).
     bool listsHoldForNextStep(const ParticleHandler& particles, const WallHandler& walls,
-                              const DisplacementCheck& moved, double timeStep) const;
+                              const DisplacementBound& bound, const DisplacementCheck& moved,
+                              double timeStep) const;
+    /// Why a paired step stops the run: its second step's lists went stale (a particle drifted
+    /// `drift` in that step).
+    std::string staleSecondStepMessage(double drift) const;
     /// Two steps in one pass (paired steps): the current one and the next, whose lists must
     /// hold (listsHoldForNextStep); both end with `kickAndMoveAhead`.
     void computePairedSteps(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
@@ -336,13 +341,17 @@ private:
         bool movedAhead = false;
         bool forcesStarted = false; ///< the step's m g is set already (moved ahead, or by its move)
         bool sumWallTotals = true;  ///< the step's wall totals are read (StepBoundary::readsWallForces)
+        /// The last step of the job was the second of a pair: its move's check is in moved[2]
+        /// and is decided on before this step's.
+        bool afterPair = false;
         const ParticleRangeMove* kickAndMoveAhead = nullptr;
     };
     template <bool Friction>
     bool stepOnThread(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,
                       const Vec3& gravity, double timeStep, const bool& renumber,
                       const ParticleRangeMove* move, const ParticleRangeAction& afterForces,
-                      ThreadTeam& threadTeam, unsigned team, const ThreadStepEnds& ends);
+                      ThreadTeam& threadTeam, unsigned team, const ThreadStepEnds& ends, const bool& mayPair,
+                      bool& paired);
     /// Sets each wall's force and torque from its block sums (the serial loops).
     void sumWallForces(WallHandler& walls) const;
     /// Sets each wall's force and torque from the last range's running totals (the parallel loops).
@@ -377,12 +386,18 @@ private:
                                       std::int64_t incomingEnd);
     /// 2b.-2c. of ParallelForces.cpp: one chunk's rows and wall contacts, pairs with partners from
     /// `bufferedFrom` on taken from the buffers, `waitForBuffers()` called before row `waitRow`.
-    template <bool Friction, class WaitForBuffers>
+    template <bool Friction>
     void computeChunkOfRange(ParticleHandler& particles, const WallHandler& walls,
                              const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                              unsigned team, std::int64_t chunkBegin, std::int64_t chunkEnd,
                              std::int64_t bufferedFrom, std::int64_t waitRow, std::int64_t& withGravity,
-                             WaitForBuffers&& waitForBuffers);
+                             const std::function<void()>& waitForBuffers);
+    /// Two steps of a quiet job in one pass over each of two threads' ranges (PairedStepsOnTwoThreads.cpp):
+    /// the step `ends` describes, whose lists hold for the next by the margin, and the next.
+    template <bool Friction>
+    void computePairedStepsOfRange(ParticleHandler& particles, WallHandler& walls,
+                                   const SpeciesHandler& species, const Vec3& gravity, double timeStep,
+                                   unsigned team, const ThreadStepEnds& ends);
     void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     /// The law of every particle pair if all particles are of one species (commonSpecies_), else null.
@@ -421,6 +436,9 @@ private:
     /// Each thread's signal that its running wall totals (ForceScratch::wallTotals) are set,
     /// raised for pass forcePass_; the next range adds its blocks to them.
     std::vector<PassSignal> wallTotalsReady_;
+    /// Member 0's signal, in paired steps on two threads, that its rows within the lists' reach of
+    /// the worker's range have taken the pair's first step (PairedStepsOnTwoThreads.cpp).
+    PassSignal boundaryRowsMoved_;
     std::uint64_t forcePass_ = 0;
     LazyThreadTeam threadTeam_;           ///< the threads of the parallel loops, started on first use
     std::vector<WallBlockSums> wallSums_; ///< each wall's per-block sums (WallBlockSums.h)
@@ -435,8 +453,9 @@ private:
         PairContactBlock pairs;
         WallContactBlock walls;
         /// How far this thread's particles moved, in the job's even and odd steps: a thread may move
-        /// for the next step while member 0 still reads this one's (ParallelForces.cpp).
-        DisplacementCheck moved[2];
+        /// for the next step while member 0 still reads this one's (ParallelForces.cpp); [2]: in
+        /// the second step of a pair (PairedStepsOnTwoThreads.cpp).
+        DisplacementCheck moved[3];
         /// This thread's copy of the bound on the displacements since the build: every thread
         /// grows its own from the same values, so all take the same decisions without a write
         /// that the others would have to wait for.

@@ -29,12 +29,13 @@
 namespace janssen {
 
 bool InteractionHandler::listsHoldForNextStep(const ParticleHandler& particles, const WallHandler& walls,
-                                              const DisplacementCheck& moved, double timeStep) const {
+                                              const DisplacementBound& bound, const DisplacementCheck& moved,
+                                              double timeStep) const {
     // The bound as it stands for this step, plus a next drift pairedSpeedFactor_ times as far as
     // this one and a share of the skin besides.
     const double lastDrift = timeStep * std::sqrt(moved.maxSpeedSquared);
-    const double expected = std::sqrt(scratch_.front().displacementBound.squared()) +
-                            pairedSpeedFactor_ * lastDrift + pairedSkinFraction_ * skin_;
+    const double expected =
+        std::sqrt(bound.squared()) + pairedSpeedFactor_ * lastDrift + pairedSkinFraction_ * skin_;
     return std::isfinite(expected) && !listsStale(particles, walls, expected * expected);
 }
 
@@ -60,16 +61,19 @@ void InteractionHandler::computePairedSteps(ParticleHandler& particles, WallHand
     DisplacementBound& bound = scratch_.front().displacementBound;
     const double secondDisplacementSquared = displacementToDecideOn(bound, movedSecond, false, timeStep);
     if (listsStale(particles, walls, secondDisplacementSquared)) {
-        std::ostringstream message;
-        message << "paired quiet steps: the neighbour lists went stale for the second step of a pair (a "
-                   "particle drifted "
-                << timeStep * std::sqrt(movedSecond.maxSpeedSquared)
-                << " m in one step, beyond the margin of " << pairedSpeedFactor_
-                << " times the step before plus " << pairedSkinFraction_
-                << " of the skin); its contacts cannot be trusted. Take single steps (DPMBase::timeStep) or "
-                   "switch paired steps off for such a scene";
-        throw NumericalInstability(message.str());
+        throw NumericalInstability(staleSecondStepMessage(timeStep * std::sqrt(movedSecond.maxSpeedSquared)));
     }
+}
+
+std::string InteractionHandler::staleSecondStepMessage(double drift) const {
+    std::ostringstream message;
+    message << "paired quiet steps: the neighbour lists went stale for the second step of a pair (a "
+               "particle drifted "
+            << drift << " m in one step, beyond the margin of " << pairedSpeedFactor_
+            << " times the step before plus " << pairedSkinFraction_
+            << " of the skin); its contacts cannot be trusted. Take single steps (DPMBase::timeStep) or "
+               "switch paired steps off for such a scene";
+    return message.str();
 }
 
 template <bool Friction>

@@ -49,20 +49,14 @@
 #include "Interactions/InteractionHandler.h"
 #include "Interactions/NumericalInstability.h"
 #include "Math/FloatingPoint.h"
+#include "Parallel/WallClock.h"
 
 #include <algorithm>
-#include <chrono>
+#include <cmath>
 #include <exception>
+#include <functional>
 
 namespace janssen {
-
-namespace {
-
-double wallClockSeconds() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-} // namespace
 
 void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
     // A transposed copy of the pair list: for each particle, the pairs in which it is the partner j,
@@ -153,6 +147,10 @@ void InteractionHandler::computeForcesInParallel(
     bool stopped = false;             // a failure or a non-finite position ended the steps
     // The walls' totals between two steps of a job, only where the boundary reads them.
     const bool wallForcesEachStep = boundary == nullptr || boundary->readsWallForces;
+    // Paired steps (PairedStepsOnTwoThreads.cpp): on two threads, in quiet jobs whose boundary reads
+    // no wall force between the steps and may say that the next step is still.
+    const bool pairsAllowed = pairedSteps_ && teams == 2 && kickAndMoveAhead != nullptr &&
+                              !wallForcesEachStep && boundary->nextStepStill;
     for (std::uint64_t done = 0; done < steps && !stopped;) {
         if (done > 0) {
             // Between two jobs: as between two steps of a job, below.
@@ -167,18 +165,26 @@ void InteractionHandler::computeForcesInParallel(
         ++forcePass_; // the number the threads' signals are raised for in this step
         for (ForceScratch& scratch : scratch_) {
             scratch.failure = nullptr;
-            scratch.moved[0] = scratch.moved[1] = DisplacementCheck{};
+            scratch.moved[0] = scratch.moved[1] = scratch.moved[2] = DisplacementCheck{};
         }
+        // Whether the step member 0 has just started may be paired with the next as far as the
+        // boundary and the pair-loop chooser go (written by member 0 between steps, read after the
+        // barrier); the lists decide the rest. Not the job's first step (its move is not done
+        // ahead) nor its last two (a pair ends moved ahead, and its second step's lists are checked
+        // at the next step's barrier).
+        bool mayPairThisStep = false;
         threadTeam.run([&](unsigned team) {
             flushSubnormalsToZero(); // per thread, as the serial loop does (Math/FloatingPoint.h)
-            for (std::uint64_t k = 0; k < jobSteps; ++k) {
+            bool lastPaired = false; // the last step was the second of a pair
+            for (std::uint64_t k = 0; k < jobSteps;) {
                 if (k > 0 && team == 0) {
                     // Between two steps of the job: the other members have moved their particles
                     // for the next step in their force loops (or, without kickAndMoveAhead, move
                     // them now); member 0 waits only for their forces, then finishes the step and
                     // starts the next (neither touches the particles).
+                    const std::uint64_t lastPass = forcePass_ + (lastPaired ? 1 : 0);
                     for (unsigned t = 1; t < teams; ++t) {
-                        forcesDone_[t].waitFor(forcePass_);
+                        forcesDone_[t].waitFor(lastPass);
                     }
                     const double otherWorkStart = wallClockSeconds();
                     try {
@@ -186,9 +192,21 @@ void InteractionHandler::computeForcesInParallel(
                             setWallForcesFromRunningTotals(walls);
                         }
                         balancer_.endStep();
-                        finishPairLoop(timing);
+                        if (lastPaired) {
+                            // The pair's first step ends, the second begins (renumbering nothing,
+                            // as nextStepStill said), and the second ends below.
+                            balancer_.endStep();
+                            finishPairLoop(timing, 2);
+                            ++pairedStepCount_;
+                            boundary->finishStep();
+                            boundary->startStep();
+                        } else {
+                            finishPairLoop(timing);
+                        }
                         boundary->finishStep();
                         renumberThisStep = boundary->startStep();
+                        mayPairThisStep = pairsAllowed && k + 2 < jobSteps && boundary->nextStepStill() &&
+                                          pairLoop_.sameLoopFor(2);
                         timing = startPairLoop();
                     } catch (...) {
                         scratch_[0].failure = std::current_exception();
@@ -199,7 +217,7 @@ void InteractionHandler::computeForcesInParallel(
                     if (kickAndMoveAhead == nullptr) {
                         balancer_.recordOtherWork(0, wallClockSeconds() - otherWorkStart);
                     }
-                    ++forcePass_;
+                    forcePass_ = lastPass + 1;
                 }
                 // The call's first move measures the displacements; the later ones bound them. Within
                 // a job each step but the last does the next one's move in its force loop.
@@ -209,14 +227,19 @@ void InteractionHandler::computeForcesInParallel(
                 ends.movedAhead = kickAndMoveAhead != nullptr && k > 0;
                 ends.kickAndMoveAhead = k + 1 < jobSteps ? kickAndMoveAhead : nullptr;
                 ends.sumWallTotals = wallForcesEachStep || k + 1 == jobSteps;
+                ends.afterPair = lastPaired;
+                bool paired = false;
                 if (!stepOnThread<Friction>(particles, walls, species, gravity, timeStep, renumberThisStep,
-                                            move, afterForces, threadTeam, team, ends)) {
+                                            move, afterForces, threadTeam, team, ends, mayPairThisStep,
+                                            paired)) {
                     if (team == 0) {
                         stopped = true;
                     }
                     return;
                 }
-                forcesDone_[team].raise(forcePass_);
+                forcesDone_[team].raise(forcePass_ + (paired ? 1 : 0));
+                lastPaired = paired;
+                k += paired ? 2 : 1;
             }
         });
         stopped = stopped || std::any_of(scratch_.begin(), scratch_.end(),
@@ -229,7 +252,7 @@ void InteractionHandler::computeForcesInParallel(
         }
     }
     const bool nonFinite = std::any_of(scratch_.begin(), scratch_.end(), [](const ForceScratch& s) {
-        return s.moved[0].nonFinite || s.moved[1].nonFinite;
+        return s.moved[0].nonFinite || s.moved[1].nonFinite || s.moved[2].nonFinite;
     });
     for (const ForceScratch& scratch : scratch_) {
         if (scratch.failure) {
@@ -250,7 +273,9 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                                       const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                       const bool& renumber, const ParticleRangeMove* move,
                                       const ParticleRangeAction& afterForces, ThreadTeam& threadTeam,
-                                      unsigned team, const ThreadStepEnds& ends) {
+                                      unsigned team, const ThreadStepEnds& ends, const bool& mayPair,
+                                      bool& paired) {
+    paired = false;
     const unsigned parity = ends.parity;
     const bool measure = ends.measure;
     // `renumber` is read only after the barrier: member 0 sets it for this step while the others move.
@@ -259,6 +284,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
         return std::any_of(scratch_.begin(), scratch_.end(),
                            [](const ForceScratch& s) { return bool(s.failure); });
     };
+    DisplacementCheck all; // every range's move
     if (move != nullptr) {
         // 0. The time loop's kick and drift of this thread's range; then every thread takes the
         // same decision from all the ranges' displacements.
@@ -270,7 +296,6 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                         measure ? positionsAtLastBuild(particles.size()) : nullptr);
         }
         threadTeam.barrier(team);
-        DisplacementCheck all;
         for (unsigned t = 0; t < teams; ++t) {
             all.include(scratch_[t].moved[parity]);
         }
@@ -278,6 +303,24 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
             return false;
         }
         DisplacementBound& bound = scratch_[team].displacementBound;
+        if (ends.afterPair) {
+            // The pair's second step, decided on as single steps would have, and as one thread
+            // does (PairedSteps.cpp): were its lists stale, its contacts cannot be trusted.
+            DisplacementCheck second;
+            for (unsigned t = 0; t < teams; ++t) {
+                second.include(scratch_[t].moved[2]);
+            }
+            if (second.nonFinite) {
+                return false;
+            }
+            if (listsStale(particles, walls, displacementToDecideOn(bound, second, false, timeStep))) {
+                if (team == 0) {
+                    scratch_[0].failure = std::make_exception_ptr(NumericalInstability(
+                        staleSecondStepMessage(timeStep * std::sqrt(second.maxSpeedSquared))));
+                }
+                return false;
+            }
+        }
         const double maxDisplacementSquared = displacementToDecideOn(bound, all, measure, timeStep);
         if (renumber || listsStale(particles, walls, maxDisplacementSquared)) {
             // Every thread has decided before the lists change under the decision.
@@ -318,15 +361,26 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
             std::all_of(scratch_.begin(), scratch_.end(),
                         [parity](const ForceScratch& s) { return s.moved[parity].forcesStarted; });
     }
+    // Every thread takes the same decision: the bound, the moves and mayPair are the same for all.
+    paired = move != nullptr && mayPair &&
+             listsHoldForNextStep(particles, walls, scratch_[team].displacementBound, all, timeStep);
     try {
-        computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces,
-                                       stepEnds);
+        if (paired) {
+            computePairedStepsOfRange<Friction>(particles, walls, species, gravity, timeStep, team, stepEnds);
+        } else {
+            computeForcesOfRange<Friction>(particles, walls, species, gravity, timeStep, team, afterForces,
+                                           stepEnds);
+        }
     } catch (...) {
         scratch_[team].failure = std::current_exception(); // seen by all at the next barrier
         // The others must not wait for this range's results forever: they go on with whatever
         // the buffers hold, and the step's results are thrown away at that barrier.
-        crossingReady_[team].raise(forcePass_);
-        wallTotalsReady_[team].raise(forcePass_);
+        const std::uint64_t lastPass = forcePass_ + (paired ? 1 : 0);
+        crossingReady_[team].raise(lastPass);
+        wallTotalsReady_[team].raise(lastPass);
+        if (team == 0) {
+            boundaryRowsMoved_.raise(lastPass);
+        }
     }
     return true;
 }
@@ -439,13 +493,13 @@ void InteractionHandler::startForcesWithCrossingPairs(ParticleHandler& particles
 // (a later range's, or paired steps' boundary rows) take their results from the buffers, in row
 // order; `waitForBuffers` is called before row `waitRow`, the first that can have such pairs.
 // Gravity is set from `withGravity` on, up to the reach beyond the chunk and below `bufferedFrom`.
-template <bool Friction, class WaitForBuffers>
+template <bool Friction>
 void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const WallHandler& walls,
                                              const SpeciesHandler& species, const Vec3& gravity,
                                              double timeStep, unsigned team, std::int64_t chunkBegin,
                                              std::int64_t chunkEnd, std::int64_t bufferedFrom,
                                              std::int64_t waitRow, std::int64_t& withGravity,
-                                             WaitForBuffers&& waitForBuffers) {
+                                             const std::function<void()>& waitForBuffers) {
     const Vec3* const position = particles.position.data();
     const double* const radius = particles.radius.data();
     const std::uint32_t* const rowStart = pairs_.rowStart.data();
@@ -579,7 +633,7 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     // for those ranges' crossing pairs (the time waited is not this range's work).
     const std::int64_t waitRow = std::max(begin, end - reach);
     double waited = 0.0;
-    auto waitForLaterRanges = [&]() {
+    const std::function<void()> waitForLaterRanges = [&]() {
         const double waitStart = wallClockSeconds();
         for (unsigned later = team + 1; later < teams && ranges[later] < end + reach; ++later) {
             crossingReady_[later].waitFor(pass);
@@ -627,6 +681,24 @@ void InteractionHandler::computeForcesOfRange(ParticleHandler& particles, WallHa
     }
 }
 
+template void InteractionHandler::storeCrossingPairs<true>(ParticleHandler&, const SpeciesHandler&, double,
+                                                           std::int64_t, std::int64_t, PairContactBlock&);
+template void InteractionHandler::storeCrossingPairs<false>(ParticleHandler&, const SpeciesHandler&, double,
+                                                            std::int64_t, std::int64_t, PairContactBlock&);
+template void InteractionHandler::startForcesWithCrossingPairs<true>(ParticleHandler&, const Vec3&,
+                                                                     std::int64_t, std::int64_t);
+template void InteractionHandler::startForcesWithCrossingPairs<false>(ParticleHandler&, const Vec3&,
+                                                                      std::int64_t, std::int64_t);
+template void InteractionHandler::computeChunkOfRange<true>(ParticleHandler&, const WallHandler&,
+                                                            const SpeciesHandler&, const Vec3&, double,
+                                                            unsigned, std::int64_t, std::int64_t,
+                                                            std::int64_t, std::int64_t, std::int64_t&,
+                                                            const std::function<void()>&);
+template void InteractionHandler::computeChunkOfRange<false>(ParticleHandler&, const WallHandler&,
+                                                             const SpeciesHandler&, const Vec3&, double,
+                                                             unsigned, std::int64_t, std::int64_t,
+                                                             std::int64_t, std::int64_t, std::int64_t&,
+                                                             const std::function<void()>&);
 template void InteractionHandler::computeForcesOfRange<true>(ParticleHandler&, WallHandler&,
                                                              const SpeciesHandler&, const Vec3&, double,
                                                              unsigned, const ParticleRangeAction&,

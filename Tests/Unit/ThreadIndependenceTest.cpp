@@ -443,14 +443,60 @@ TEST(QuietSteps, PairedStepsGiveTheBitsOfSingleSteps) {
     }
 }
 
-TEST(QuietSteps, PairedStepsAreNotTakenBesideAMovingWallOrOnTwoThreads) {
+TEST(QuietSteps, PairedStepsOnTwoThreadsGiveTheBitsOfSingleSteps) {
+    // Two threads pair their steps too (PairedStepsOnTwoThreads.cpp): member 0 takes the rows the
+    // worker's crossing pairs read first, its other rows' pairs into them buffered. The pour of the
+    // test above, with and without friction, must give the single steps' bits on two threads with
+    // the balancer's split, with chunks of 64 (several chunks per part, the second step trailing
+    // by one), and with fixed splits that leave member 0 no rows below those the worker reads
+    // (0.2), or the worker fewer rows than the lists' reach (0.95), or nothing at all (0 and 1).
+    for (const bool friction : {true, false}) {
+        Pour single(1, 500, friction, false);
+        std::vector<std::unique_ptr<Pour>> runs;
+        for (int k = 0; k < 7; ++k) {
+            runs.push_back(std::make_unique<Pour>(2, 500, friction, false));
+        }
+        runs[1]->interactions().setForceChunk(64);
+        const std::vector<std::vector<double>> shares{
+            {0.8, 0.2}, {0.2, 0.8}, {0.95, 0.05}, {0.0, 1.0}, {1.0, 0.0}};
+        for (std::size_t k = 0; k < shares.size(); ++k) {
+            runs[k + 2]->interactions().fixThreadShares(shares[k]);
+            runs[k + 2]->interactions().setForceChunk(64);
+        }
+        const std::vector<std::uint64_t> stretches{1, 2, 3, 7, 250, 1500, 999, 1, 1240};
+        std::uint64_t total = 0;
+        for (const std::uint64_t stretch : stretches) {
+            for (std::uint64_t k = 0; k < stretch; ++k) {
+                single.timeStep();
+            }
+            for (auto& run : runs) {
+                run->quietTimeSteps(stretch);
+                EXPECT_FALSE(run->interactions().movedAhead()) << "a stretch ends at a whole step";
+            }
+            total += stretch;
+        }
+        EXPECT_GT(single.interactions().rebuildCount(), 5u);
+        for (std::size_t k = 0; k < runs.size(); ++k) {
+            SCOPED_TRACE("run " + std::to_string(k) + (friction ? " with friction" : " without friction"));
+            EXPECT_EQ(runs[k]->step(), total);
+            EXPECT_EQ(runs[k]->interactions().rebuildCount(), single.interactions().rebuildCount());
+            expectSameState(single, *runs[k]);
+            EXPECT_GT(2 * runs[k]->interactions().pairedStepCount(), total / 3)
+                << "a third of the steps paired";
+        }
+    }
+}
+
+TEST(QuietSteps, PairedStepsAreNotTakenBesideAMovingWallOrOnThreeThreads) {
     // A wall on a motion law moves in every step's boundary, which the second step of a pair would
-    // run ahead of; two threads take their own quiet steps (ParallelForces.cpp).
-    Pour movingWall(1, 500, true, true), onTwo(2, 500, true, false);
+    // run ahead of; three threads take single quiet steps (pairs are for one thread or two).
+    Pour movingWall(1, 500, true, true), movingWallOnTwo(2, 500, true, true), onThree(3, 500, true, false);
     movingWall.quietTimeSteps(300);
-    onTwo.quietTimeSteps(300);
+    movingWallOnTwo.quietTimeSteps(300);
+    onThree.quietTimeSteps(300);
     EXPECT_EQ(movingWall.interactions().pairedStepCount(), 0u);
-    EXPECT_EQ(onTwo.interactions().pairedStepCount(), 0u);
+    EXPECT_EQ(movingWallOnTwo.interactions().pairedStepCount(), 0u);
+    EXPECT_EQ(onThree.interactions().pairedStepCount(), 0u);
 }
 
 TEST(QuietSteps, ASecondStepWhoseListsWentStaleStopsTheRunInsteadOfMissingContacts) {
@@ -459,16 +505,20 @@ TEST(QuietSteps, ASecondStepWhoseListsWentStaleStopsTheRunInsteadOfMissingContac
     // the last), with a skin so thin that the bound reaches it within a few steps, the pair's
     // second step finds its lists stale, which single steps would have rebuilt: the run must stop
     // with NumericalInstability. With the default margin and skin the same fall pairs safely.
-    Pour marginless(1, 0, true, false), withMargin(1, 0, true, false), single(1, 0, true, false);
-    marginless.interactions().setSkinFraction(1e-4);
-    marginless.interactions().setPairedStepsMargin(1.0, 0.0);
-    try {
-        marginless.quietTimeSteps(200);
-        ADD_FAILURE() << "the stale second step went unnoticed";
-    } catch (const NumericalInstability& error) {
-        EXPECT_NE(std::string(error.what()).find("went stale for the second step of a pair"),
-                  std::string::npos)
-            << error.what();
+    // So must two threads, which check the second step at the next step's barrier.
+    Pour withMargin(1, 0, true, false), single(1, 0, true, false);
+    for (const unsigned threads : {1u, 2u}) {
+        Pour marginless(threads, 0, true, false);
+        marginless.interactions().setSkinFraction(1e-4);
+        marginless.interactions().setPairedStepsMargin(1.0, 0.0);
+        try {
+            marginless.quietTimeSteps(200);
+            ADD_FAILURE() << "the stale second step went unnoticed on " << threads << " threads";
+        } catch (const NumericalInstability& error) {
+            EXPECT_NE(std::string(error.what()).find("went stale for the second step of a pair"),
+                      std::string::npos)
+                << error.what();
+        }
     }
     withMargin.quietTimeSteps(200);
     for (int k = 0; k < 200; ++k) {
