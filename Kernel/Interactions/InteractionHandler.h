@@ -208,10 +208,11 @@ public:
     /// Same bits as single calls. Throws NumericalInstability as moveAndComputeForces does, the
     /// steps before the failing one done.
     ///
-    /// Paired steps (one thread; PairedSteps.cpp): where `boundary.nextStepStill` allows and the
-    /// particles are quiet enough that the lists will certainly still hold for the next step, two
-    /// steps share one pass over the particles, the second trailing the first by the lists'
-    /// reach, so a wide bed streams its data from main memory once per two steps. The bits are
+    /// Paired steps (one thread: PairedSteps.cpp; two threads, where nothing reads the walls'
+    /// forces between steps: PairedStepsOnTwoThreads.cpp): where `boundary.nextStepStill` allows
+    /// and the particles are quiet enough that the lists will certainly still hold for the next
+    /// step, two steps share one pass over the particles, the second trailing the first by the
+    /// lists' reach, so a wide bed streams its data from main memory once per two steps. The bits are
     /// those of single steps. Should the lists nevertheless turn out stale for the second step
     /// (a particle's speed grew more than the margin allows within one step), the call throws
     /// NumericalInstability: that step's contacts could not be trusted.

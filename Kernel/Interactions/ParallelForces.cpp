@@ -40,6 +40,9 @@
 // thread does (kickAndMoveAhead): then 0. of the next step is only its barrier and decision. A
 // thread may thus write the next step's displacements while member 0 still reads this step's,
 // which is why they are kept per step parity.
+// On two threads such a job may also take two steps in one pass (PairedStepsOnTwoThreads.cpp),
+// where the boundary reads no wall force and says the next step is still: member 0 tells so
+// between the steps, and every thread then decides alike from the lists' margin after the barrier.
 // The signals replace a barrier between 1 and 2, at which every thread waited for the slowest.
 // A later range evaluates the crossing pairs, not the rows' owner, because it can do so at once,
 // while the owner has most of its rows to do first; the owner's wait is what keeps its particles'
