@@ -17,7 +17,7 @@
 ///
 /// `--stepping quiet` (the default) takes each repeat's steps in one DPMBase::quietTimeSteps call
 /// (no output runs between them, and the next step's drift is done in this step's force loop; on
-/// one thread two steps share a pass where they can, InteractionHandler's paired steps);
+/// one thread or two, two steps share a pass where they can, InteractionHandler's paired steps);
 /// `unpaired` does the same with paired steps off; `single` calls timeStep() once per step, as a
 /// driver with per-step hooks does. The last column is the share of the timed steps that were
 /// paired.

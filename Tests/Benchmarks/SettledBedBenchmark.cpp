@@ -16,10 +16,10 @@
 /// measures the trade of list length against rebuilds) or `chunk<N>` (the force loops in
 /// chunks of N particles, a multiple of 64, instead of 2048) or `rows` / `branchfree` (that pair
 /// loop instead of the automatic choice, PairLoopChooser.h) or `quiet` (each repeat's steps in
-/// one DPMBase::quietTimeSteps call: on one thread the next step's drift in this step's force loop,
-/// and two steps per pass where they can (paired steps), on several the steps of a balancer window
-/// in one thread-team job; the other variants call timeStep() once per step) or `unpaired` (with
-/// `quiet`: paired steps off). Parts joined by '+' apply together (`--compare
+/// one DPMBase::quietTimeSteps call: the next step's drift in this step's force loop, on one thread
+/// or two also two steps per pass where they can (paired steps), on several threads the steps of
+/// a balancer window in one thread-team job; the other variants call timeStep() once per step) or
+/// `unpaired` (with `quiet`: paired steps off). Parts joined by '+' apply together (`--compare
 /// threads1+quiet,threads2+quiet`). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
