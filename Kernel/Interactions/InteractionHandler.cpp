@@ -524,13 +524,8 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
     PairContactBlock& block = scratch_.front().pairs;
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
-    const Vec3* const position = particles.position.data();
-    const double* const radius = particles.radius.data();
-    const std::uint32_t* const rowStart = pairs_.rowStart.data();
-    const std::uint32_t* const partner = pairs_.partner.data();
-    Vec3* const spring = pairs_.spring.data();
-    const double* const reducedMass = pairs_.reducedMass.data();
-    const LinearViscoelasticFrictionLaw* const commonLaw = commonPairLaw(species);
+    const auto [position, radius, rowStart, partner, spring, reducedMass, commonLaw] =
+        rowLoopArrays(particles, species);
     for (std::uint32_t i = begin; i < end; ++i) {
         const Vec3 xi = position[i];
         const RowParticle row(particles, i);

@@ -401,6 +401,22 @@ private:
                                    unsigned team, const ThreadStepEnds& ends);
     void buildIncomingIndex(std::size_t particleCount);
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
+    /// What a loop over list rows reads, as pointers its caller keeps in locals: stores into the
+    /// contact blocks then do not make the compiler reload them for every pair.
+    struct RowLoopArrays {
+        const Vec3* position;
+        const double* radius;
+        const std::uint32_t* rowStart;
+        const std::uint32_t* partner;
+        Vec3* spring;
+        const double* reducedMass;
+        const LinearViscoelasticFrictionLaw* commonLaw; ///< see commonPairLaw
+    };
+    RowLoopArrays rowLoopArrays(const ParticleHandler& particles, const SpeciesHandler& species) {
+        return {particles.position.data(), particles.radius.data(), pairs_.rowStart.data(),
+                pairs_.partner.data(),     pairs_.spring.data(),    pairs_.reducedMass.data(),
+                commonPairLaw(species)};
+    }
     /// The law of every particle pair if all particles are of one species (commonSpecies_), else null.
     const LinearViscoelasticFrictionLaw* commonPairLaw(const SpeciesHandler& species) const {
         return commonSpecies_ ? &species.pairLaw(*commonSpecies_, *commonSpecies_) : nullptr;

@@ -395,13 +395,8 @@ template <bool Friction>
 void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const SpeciesHandler& species,
                                             double timeStep, std::int64_t begin, std::int64_t end,
                                             PairContactBlock& block) {
-    const Vec3* const position = particles.position.data();
-    const double* const radius = particles.radius.data();
-    const std::uint32_t* const rowStart = pairs_.rowStart.data();
-    const std::uint32_t* const partner = pairs_.partner.data();
-    Vec3* const spring = pairs_.spring.data();
-    const double* const reducedMass = pairs_.reducedMass.data();
-    const LinearViscoelasticFrictionLaw* const commonLaw = commonPairLaw(species);
+    const auto [position, radius, rowStart, partner, spring, reducedMass, commonLaw] =
+        rowLoopArrays(particles, species);
     Vec3* const pairForce = pairForce_.data();
     Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
@@ -503,13 +498,8 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                                              std::int64_t chunkEnd, std::int64_t bufferedFrom,
                                              std::int64_t waitRow, std::int64_t& withGravity,
                                              const std::function<void()>& waitForBuffers) {
-    const Vec3* const position = particles.position.data();
-    const double* const radius = particles.radius.data();
-    const std::uint32_t* const rowStart = pairs_.rowStart.data();
-    const std::uint32_t* const partner = pairs_.partner.data();
-    Vec3* const spring = pairs_.spring.data();
-    const double* const reducedMass = pairs_.reducedMass.data();
-    const LinearViscoelasticFrictionLaw* const commonLaw = commonPairLaw(species);
+    const auto [position, radius, rowStart, partner, spring, reducedMass, commonLaw] =
+        rowLoopArrays(particles, species);
     const Vec3* const pairForce = pairForce_.data();
     const Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     const std::uint8_t* const pairTouching = pairTouching_.data();
