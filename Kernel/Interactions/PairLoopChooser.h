@@ -10,9 +10,14 @@
 /// branch-free loop stages every list pair instead, which costs a few per cent more work and no
 /// mispredictions (Performance.md, "Branches the predictor cannot learn").
 ///
-/// In automatic mode each cycle of `cycle` force computations starts with a trial: `trialSteps`
-/// computations with each loop in turn, of which the second half of each is timed; the loop with
-/// the smaller fastest time runs for the rest of the cycle. The first half is the predictor's
+/// In automatic mode each cycle of `cycle` force computations starts with a trial: blocks of
+/// `trialSteps` computations with each loop in turn, rows, branch-free, rows, branch-free, of
+/// which the second half of each block is timed; the loop with the smaller fastest time runs for
+/// the rest of the cycle. Two blocks per loop, because one slow stretch of the machine (a core
+/// taken away for a tenth of a second) that covers a whole block once made the wrong loop win and
+/// run twice as slowly for the cycle (a 3e5-grain bed on two threads, Performance.md, eleventh
+/// session); it cannot cover both blocks of a loop without covering the other loop's between them.
+/// The first half of each block is the predictor's
 /// warm-up: on the paper's bed the row loop needs about six steps to learn the sequence again
 /// once the other loop has run for a while (311, 252, 239, 240, 181, 157, then 138-143 us per
 /// step, measured), and a trial that timed those chose the slower loop for good. A timed
@@ -35,9 +40,12 @@ enum class PairLoop {
 class PairLoopChooser {
 public:
     static constexpr std::uint64_t cycle = 4000;    ///< force computations per trial and choice
-    static constexpr std::uint64_t trialSteps = 16; ///< computations with each loop in a trial
+    static constexpr std::uint64_t trialSteps = 16; ///< computations in each block of a trial
+    static constexpr std::uint64_t trialBlocks = 4; ///< blocks of a trial, the loops alternating
+    /// The computations of a trial, at the start of each cycle.
+    static constexpr std::uint64_t trialLength = trialBlocks * trialSteps;
 
-    /// True for the computations of a trial that are not timed (each loop's first half).
+    /// True for the computations of a trial that are not timed (each block's first half).
     static constexpr bool isWarmUp(std::uint64_t position) { return position % trialSteps < trialSteps / 2; }
 
     /// Fixes the loop, or (automatic) times both from the next computation on.
@@ -55,8 +63,8 @@ public:
             return mode_;
         }
         const std::uint64_t position = calls_ % cycle;
-        if (position < 2 * trialSteps) {
-            return position < trialSteps ? PairLoop::rows : PairLoop::branchFree;
+        if (position < trialLength) {
+            return trialLoop(position);
         }
         return choice_;
     }
@@ -68,7 +76,7 @@ public:
             return true;
         }
         for (std::uint64_t k = 0; k < count; ++k) {
-            if ((calls_ + k) % cycle < 2 * trialSteps) {
+            if ((calls_ + k) % cycle < trialLength) {
                 return false;
             }
         }
@@ -84,14 +92,19 @@ public:
         if (position == 0) {
             fastestRows_ = fastestBranchFree_ = std::numeric_limits<double>::infinity();
         }
-        if (position < 2 * trialSteps && !isWarmUp(position) && !rebuilt) {
-            double& fastest = position < trialSteps ? fastestRows_ : fastestBranchFree_;
+        if (position < trialLength && !isWarmUp(position) && !rebuilt) {
+            double& fastest = trialLoop(position) == PairLoop::rows ? fastestRows_ : fastestBranchFree_;
             fastest = std::min(fastest, seconds);
         }
-        if (position + 1 == 2 * trialSteps) {
+        if (position + 1 == trialLength) {
             choice_ = fastestBranchFree_ < fastestRows_ ? PairLoop::branchFree : PairLoop::rows;
         }
         ++calls_;
+    }
+
+    /// The loop of a trial's computation at `position` in the cycle (below trialLength).
+    static constexpr PairLoop trialLoop(std::uint64_t position) {
+        return (position / trialSteps) % 2 == 0 ? PairLoop::rows : PairLoop::branchFree;
     }
 
 private:

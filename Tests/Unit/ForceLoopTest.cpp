@@ -265,26 +265,35 @@ TEST(ForceLoop, SwitchingBetweenThePairLoopsKeepsTheBits) {
 }
 
 TEST(PairLoopChooser, ATrialTimesBothLoopsAndTheFasterRunsUntilTheNext) {
-    // Warm-up steps (the first half of each loop's trial) and steps that rebuilt the lists are not
-    // counted: here they are made the fastest, so counting them would pick the wrong loop.
+    // A trial alternates the loops in four blocks. Warm-up steps (the first half of each block) and
+    // steps that rebuilt the lists are not counted: here they are made the fastest, so counting
+    // them would pick the wrong loop. Nor does one slow block decide: the faster loop's first
+    // block is made slower than the other loop's time, as when the machine takes a core away.
     for (const bool branchFreeFaster : {false, true}) {
         PairLoopChooser chooser;
         const double rowsTime = branchFreeFaster ? 2.0 : 1.0;
         const double branchFreeTime = branchFreeFaster ? 1.0 : 2.0;
+        const PairLoop faster = branchFreeFaster ? PairLoop::branchFree : PairLoop::rows;
         for (std::uint64_t step = 0; step < 2 * PairLoopChooser::cycle; ++step) {
             const PairLoop loop = chooser.next();
             const std::uint64_t position = step % PairLoopChooser::cycle;
-            if (position < 2 * PairLoopChooser::trialSteps) {
-                ASSERT_EQ(loop,
-                          position < PairLoopChooser::trialSteps ? PairLoop::rows : PairLoop::branchFree);
+            const std::uint64_t block = position / PairLoopChooser::trialSteps;
+            const bool inTrial = position < PairLoopChooser::trialLength;
+            if (inTrial) {
+                ASSERT_EQ(loop, block % 2 == 0 ? PairLoop::rows : PairLoop::branchFree) << "step " << step;
             } else {
-                ASSERT_EQ(loop, branchFreeFaster ? PairLoop::branchFree : PairLoop::rows) << "step " << step;
+                ASSERT_EQ(loop, faster) << "step " << step;
             }
-            const bool warmUp =
-                position < 2 * PairLoopChooser::trialSteps && PairLoopChooser::isWarmUp(position);
+            const bool warmUp = inTrial && PairLoopChooser::isWarmUp(position);
             const bool rebuilt = position == PairLoopChooser::trialSteps - 1;
-            const double seconds =
-                warmUp || rebuilt ? 0.1 : (loop == PairLoop::rows ? rowsTime : branchFreeTime);
+            const bool slowBlock = inTrial && loop == faster && block < 2;
+            double seconds = loop == PairLoop::rows ? rowsTime : branchFreeTime;
+            if (slowBlock) {
+                seconds = 3.0;
+            }
+            if (warmUp || rebuilt) {
+                seconds = 0.1;
+            }
             chooser.record(seconds, rebuilt);
         }
     }
