@@ -22,7 +22,6 @@
 #include <exception>
 #include <functional>
 #include <optional>
-#include <string>
 #include <vector>
 
 namespace janssen {
@@ -299,9 +298,12 @@ private:
     bool listsHoldForNextStep(const ParticleHandler& particles, const WallHandler& walls,
                               const DisplacementBound& bound, const DisplacementCheck& moved,
                               double timeStep) const;
-    /// Why a paired step stops the run: its second step's lists went stale (a particle drifted
-    /// `drift` in that step).
-    std::string staleSecondStepMessage(double drift) const;
+    /// The decision on a pair's second step, once its move `movedSecond` is known (growing
+    /// `bound` by it): throws NumericalInstability if a position became non-finite or if the lists
+    /// went stale, which single steps would have rebuilt and the pair no longer can.
+    void decideOnSecondStepOfPair(const ParticleHandler& particles, const WallHandler& walls,
+                                  DisplacementBound& bound, const DisplacementCheck& movedSecond,
+                                  double timeStep) const;
     /// Two steps in one pass (paired steps): the current one and the next, whose lists must
     /// hold (listsHoldForNextStep); both end with `kickAndMoveAhead`.
     void computePairedSteps(ParticleHandler& particles, WallHandler& walls, const SpeciesHandler& species,

@@ -54,26 +54,28 @@ void InteractionHandler::computePairedSteps(ParticleHandler& particles, WallHand
     ++pairedStepCount_;
     movedAhead_ = movedThird;
     gravitySetAhead_ = true;
-    // The second step's decision, as single steps take it (moveAndUpdateLists).
+    decideOnSecondStepOfPair(particles, walls, scratch_.front().displacementBound, movedSecond, timeStep);
+}
+
+void InteractionHandler::decideOnSecondStepOfPair(const ParticleHandler& particles, const WallHandler& walls,
+                                                  DisplacementBound& bound,
+                                                  const DisplacementCheck& movedSecond,
+                                                  double timeStep) const {
+    // As single steps decide (moveAndUpdateLists), but a pair can no longer rebuild.
     if (movedSecond.nonFinite) {
         throw NumericalInstability("a particle position became non-finite (NaN or infinite)");
     }
-    DisplacementBound& bound = scratch_.front().displacementBound;
-    const double secondDisplacementSquared = displacementToDecideOn(bound, movedSecond, false, timeStep);
-    if (listsStale(particles, walls, secondDisplacementSquared)) {
-        throw NumericalInstability(staleSecondStepMessage(timeStep * std::sqrt(movedSecond.maxSpeedSquared)));
+    if (listsStale(particles, walls, displacementToDecideOn(bound, movedSecond, false, timeStep))) {
+        std::ostringstream message;
+        message << "paired quiet steps: the neighbour lists went stale for the second step of a pair (a "
+                   "particle drifted "
+                << timeStep * std::sqrt(movedSecond.maxSpeedSquared)
+                << " m in one step, beyond the margin of " << pairedSpeedFactor_
+                << " times the step before plus " << pairedSkinFraction_
+                << " of the skin); its contacts cannot be trusted. Take single steps (DPMBase::timeStep) or "
+                   "switch paired steps off for such a scene";
+        throw NumericalInstability(message.str());
     }
-}
-
-std::string InteractionHandler::staleSecondStepMessage(double drift) const {
-    std::ostringstream message;
-    message << "paired quiet steps: the neighbour lists went stale for the second step of a pair (a "
-               "particle drifted "
-            << drift << " m in one step, beyond the margin of " << pairedSpeedFactor_
-            << " times the step before plus " << pairedSkinFraction_
-            << " of the skin); its contacts cannot be trusted. Take single steps (DPMBase::timeStep) or "
-               "switch paired steps off for such a scene";
-    return message.str();
 }
 
 template <bool Friction>

@@ -55,7 +55,6 @@
 #include "Parallel/WallClock.h"
 
 #include <algorithm>
-#include <cmath>
 #include <exception>
 #include <functional>
 
@@ -307,19 +306,17 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
         }
         DisplacementBound& bound = scratch_[team].displacementBound;
         if (ends.afterPair) {
-            // The pair's second step, decided on as single steps would have, and as one thread
-            // does (PairedSteps.cpp): were its lists stale, its contacts cannot be trusted.
+            // The pair's second step, decided on as one thread does (PairedSteps.cpp). Every
+            // thread decides alike, and all stop here if its contacts cannot be trusted.
             DisplacementCheck second;
             for (unsigned t = 0; t < teams; ++t) {
                 second.include(scratch_[t].moved[2]);
             }
-            if (second.nonFinite) {
-                return false;
-            }
-            if (listsStale(particles, walls, displacementToDecideOn(bound, second, false, timeStep))) {
+            try {
+                decideOnSecondStepOfPair(particles, walls, bound, second, timeStep);
+            } catch (...) {
                 if (team == 0) {
-                    scratch_[0].failure = std::make_exception_ptr(NumericalInstability(
-                        staleSecondStepMessage(timeStep * std::sqrt(second.maxSpeedSquared))));
+                    scratch_[0].failure = std::current_exception();
                 }
                 return false;
             }
