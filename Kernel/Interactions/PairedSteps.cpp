@@ -21,6 +21,7 @@
 
 #include "Interactions/InteractionHandler.h"
 #include "Interactions/NumericalInstability.h"
+#include "Interactions/PairedChunkOrder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -91,23 +92,15 @@ void InteractionHandler::computePairedStepsInChunks(ParticleHandler& particles, 
     }
     // The last loop moved ahead, so the first step's m g is set (the pair's caller requires it).
     gravitySetAhead_ = false;
-    const std::uint32_t chunks = (n + forceChunk_ - 1) / forceChunk_;
-    const auto lag = static_cast<std::uint32_t>(
-        std::max<std::uint64_t>(1, (std::uint64_t{pairs_.longestReach} + forceChunk_ - 1) / forceChunk_));
-    // The second step's chunk c - lag needs the first step done up to the end of chunk c. Each
-    // chunk's wall sums are those of the step that did it last, so the second step's at the end.
-    for (std::uint32_t c = 0; c < chunks + lag; ++c) {
-        for (std::uint32_t step = 0; step < 2; ++step) {
-            const std::uint32_t delay = step * lag;
-            if (c < delay || c - delay >= chunks) {
-                continue;
-            }
-            const std::uint32_t begin = (c - delay) * forceChunk_;
+    const std::int64_t chunks = (std::int64_t{n} + forceChunk_ - 1) / forceChunk_;
+    // Each chunk's wall sums are those of the step that did it last, so the second step's at the end.
+    forEachChunkOfPairedSteps(
+        chunks, pairedStepsLag(pairs_.longestReach, forceChunk_), [&](int step, std::int64_t chunk) {
+            const auto begin = static_cast<std::uint32_t>(chunk * forceChunk_);
             const std::uint32_t end = std::min(n, begin + forceChunk_);
             computeChunkForces<Friction>(particles, walls, species, timeStep, begin, end);
             (step == 0 ? movedSecond : movedThird).include(kickAndMoveAhead(begin, end, nullptr));
-        }
-    }
+        });
     sumWallForces(walls);
 }
 

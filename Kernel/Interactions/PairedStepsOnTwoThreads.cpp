@@ -34,6 +34,7 @@
 // between steps, and never as a job's last step, where the totals are added.
 
 #include "Interactions/InteractionHandler.h"
+#include "Interactions/PairedChunkOrder.h"
 #include "Parallel/WallClock.h"
 
 #include <algorithm>
@@ -54,7 +55,7 @@ void InteractionHandler::computePairedStepsOfRange(ParticleHandler& particles, W
     const std::uint64_t secondPass = forcePass_ + 1;
     const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
     const auto chunk = static_cast<std::int64_t>(forceChunk_);
-    const std::int64_t lag = std::max<std::int64_t>(1, (reach + chunk - 1) / chunk);
+    const std::int64_t lag = pairedStepsLag(reach, chunk);
     const ParticleRangeMove& kickAndMoveAhead = *ends.kickAndMoveAhead;
     DisplacementCheck movedSecond; // the second step's move, done in the first step's pass
     DisplacementCheck movedThird;  // the move of the step after the pair
@@ -85,25 +86,19 @@ void InteractionHandler::computePairedStepsOfRange(ParticleHandler& particles, W
         const std::int64_t waitRow = std::max(begin, bufferedFrom - reach);
         bool firstDone = false;
         bool secondStarted = false;
-        for (std::int64_t c = 0; c < chunks + lag; ++c) {
-            for (std::int64_t step = 0; step < 2; ++step) {
-                const std::int64_t index = c - step * lag;
-                if (index < 0 || index >= chunks) {
-                    continue;
-                }
-                if (step == 1 && !secondStarted) {
-                    beforeSecondStep();
-                    secondStarted = true;
-                }
-                const std::int64_t chunkBegin = begin + index * chunk;
-                stepChunk(chunkBegin, std::min(end, chunkBegin + chunk), bufferedFrom, waitRow, noWait,
-                          step == 0 ? movedSecond : movedThird);
-                if (step == 0 && index + 1 == chunks) {
-                    afterFirstStep();
-                    firstDone = true;
-                }
+        forEachChunkOfPairedSteps(chunks, lag, [&](int step, std::int64_t index) {
+            if (step == 1 && !secondStarted) {
+                beforeSecondStep();
+                secondStarted = true;
             }
-        }
+            const std::int64_t chunkBegin = begin + index * chunk;
+            stepChunk(chunkBegin, std::min(end, chunkBegin + chunk), bufferedFrom, waitRow, noWait,
+                      step == 0 ? movedSecond : movedThird);
+            if (step == 0 && index + 1 == chunks) {
+                afterFirstStep();
+                firstDone = true;
+            }
+        });
         if (!firstDone) {
             afterFirstStep();
         }
