@@ -230,10 +230,18 @@ public:
     std::size_t pairedStepCount() const { return pairedStepCount_; }
     /// The margin by which the lists must hold before two steps are paired: the displacement bound
     /// plus `speedFactor` times the last drift plus `skinFraction` of the skin must stay within
-    /// what keeps the lists valid (defaults 16 and 1/16). Throws std::invalid_argument unless
+    /// what keeps the lists valid (defaults 16 and 1/64). Throws std::invalid_argument unless
     /// speedFactor >= 1 and 0 <= skinFraction < 0.5. Smaller margins are for tests of the
     /// failure, which a particle then reaches by accelerating less.
     void setPairedStepsMargin(double speedFactor, double skinFraction);
+    /// The default margin of paired steps (see setPairedStepsMargin).
+    static constexpr double defaultPairedSpeedFactor = 16.0;
+    /// A sixty-fourth of the skin: at dt = tc/50 the lists go stale for a pair's second step only
+    /// if the fastest particle's speed grows sixteenfold within one step and one particle's net
+    /// force besides equals an overlap of 0.4 diameters, near the blow-up limit (Architecture.md).
+    /// A sixteenth (until the twelfth session) kept a creeping wide bed's last hundred or so steps
+    /// before each rebuild single: a paired share of 0.80 where this gives 0.91 (Performance.md).
+    static constexpr double defaultPairedSkinFraction = 1.0 / 64.0;
 
     /// The statistics of the current contacts (zero while the lists are stale).
     ContactStatistics statistics(const ParticleHandler& particles, const WallHandler& walls,
@@ -515,10 +523,10 @@ private:
     /// the last force loop, moving ahead (computeForcesInChunks), or by this step's move
     /// (DisplacementCheck::forcesStarted).
     bool gravitySetAhead_ = false;
-    bool pairedSteps_ = true;         ///< see setPairedSteps
-    std::size_t pairedStepCount_ = 0; ///< see pairedStepCount
-    double pairedSpeedFactor_ = 16.0; ///< see setPairedStepsMargin
-    double pairedSkinFraction_ = 1.0 / 16.0;
+    bool pairedSteps_ = true;                             ///< see setPairedSteps
+    std::size_t pairedStepCount_ = 0;                     ///< see pairedStepCount
+    double pairedSpeedFactor_ = defaultPairedSpeedFactor; ///< see setPairedStepsMargin
+    double pairedSkinFraction_ = defaultPairedSkinFraction;
 };
 
 template <class Visitor>

@@ -14,6 +14,7 @@
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
 ///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
 ///     [--pair-loop automatic|rows|branch-free] [--stepping quiet|unpaired|single]
+///     [--paired-skin-fraction f]
 ///
 /// `--stepping quiet` (the default) takes each repeat's steps in one DPMBase::quietTimeSteps call
 /// (no output runs between them, and the next step's drift is done in this step's force loop; on
@@ -203,6 +204,8 @@ struct BedSettings {
     PairLoop pairLoop = PairLoop::automatic;
     std::uint32_t forceChunk = InteractionHandler::defaultForceChunk; ///< particles per force-loop chunk
     bool pairedSteps = true; ///< quiet steps may pair (InteractionHandler::setPairedSteps)
+    /// The skin share of the margin paired steps need (InteractionHandler::setPairedStepsMargin).
+    double pairedSkinFraction = InteractionHandler::defaultPairedSkinFraction;
 };
 
 /// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
@@ -214,6 +217,8 @@ std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies,
     tiled->interactions().setPairLoop(settings.pairLoop);
     tiled->interactions().setForceChunk(settings.forceChunk);
     tiled->interactions().setPairedSteps(settings.pairedSteps);
+    tiled->interactions().setPairedStepsMargin(InteractionHandler::defaultPairedSpeedFactor,
+                                               settings.pairedSkinFraction);
     tiled->initialize();
     if (settings.sortInterval > 0) {
         tiled->setSortInterval(settings.sortInterval);
@@ -375,7 +380,10 @@ int main(int argc, char** argv) {
         "quiet (each repeat's steps in one quietTimeSteps call), unpaired (the same without paired steps) or "
         "single (one timeStep call per step)")(
         "chunk", po::value(&settings.forceChunk)->default_value(settings.forceChunk),
-        "particles per chunk of the force loops (a multiple of 64)");
+        "particles per chunk of the force loops (a multiple of 64)")(
+        "paired-skin-fraction",
+        po::value(&settings.pairedSkinFraction)->default_value(settings.pairedSkinFraction),
+        "the share of the skin by which the lists must hold before two steps are paired");
     try {
         if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;

@@ -435,7 +435,7 @@ TEST(QuietSteps, PairedStepsGiveTheBitsOfSingleSteps) {
             EXPECT_EQ(run->interactions().rebuildCount(), single.interactions().rebuildCount());
             expectSameState(single, *run);
         }
-        // (The falling pour often comes near a rebuild, where steps are not paired: 43 % are.)
+        // (The falling pour often comes near a rebuild, where steps are not paired: 51 % are.)
         EXPECT_GT(2 * paired.interactions().pairedStepCount(), total / 3) << "a third of the steps paired";
         EXPECT_GT(2 * pairedChunksOf64.interactions().pairedStepCount(), total / 3);
         EXPECT_EQ(unpaired.interactions().pairedStepCount(), 0u);
@@ -529,6 +529,51 @@ TEST(QuietSteps, ASecondStepWhoseListsWentStaleStopsTheRunInsteadOfMissingContac
     EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(0.5, 0.0), std::invalid_argument);
     EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(16.0, 0.5), std::invalid_argument);
     EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(std::nan(""), 0.0), std::invalid_argument);
+}
+
+/// A cube of 5 x 5 x 5 grains at rest, each overlapping its neighbours by 2 % of a diameter:
+/// released, it bursts apart from speeds of zero.
+class CompressedCube : public DPMBase {
+public:
+    explicit CompressedCube(unsigned threads) { interactions().setThreadCount(threads); }
+    void setupInitialConditions() override {
+        LinearViscoelasticFrictionLaw::Parameters law;
+        law.contactTime = 1e-3;
+        law.restitution = 0.9;
+        law.slidingFriction = 0.5;
+        const auto grain = species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
+        walls().emplace<InfiniteWall>("base", grain, Vec3(0, 0, -1), Vec3(0, 0, 0));
+        const double diameter = 0.004;
+        const double spacing = 0.98 * diameter;
+        for (int x = 0; x < 5; ++x) {
+            for (int y = 0; y < 5; ++y) {
+                for (int z = 0; z < 5; ++z) {
+                    particles().add(Vec3(0.05 + spacing * x, 0.05 + spacing * y, diameter + spacing * z),
+                                    0.5 * diameter, grain, 2500.0);
+                }
+            }
+        }
+    }
+};
+
+TEST(QuietSteps, ABurstFromRestGivesTheBitsOfSingleSteps) {
+    // Speeds that grow from zero, with rebuilds: the case the margin's share of the skin is kept
+    // for. Every pair's first step is at least a stretch's second, so the last drift, 16 times
+    // over, already bounds the next one's growth (even with no margin at all this burst stays
+    // within the lists: checked). Quiet steps on one and two threads must give the single steps'
+    // bits and pair most steps.
+    CompressedCube single(1);
+    for (int k = 0; k < 600; ++k) {
+        single.timeStep();
+    }
+    EXPECT_GT(single.interactions().rebuildCount(), 3u) << "the burst outruns the skin";
+    for (const unsigned threads : {1u, 2u}) {
+        CompressedCube quiet(threads);
+        quiet.quietTimeSteps(600);
+        SCOPED_TRACE(std::to_string(threads) + " threads");
+        expectSameState(single, quiet);
+        EXPECT_GT(2 * quiet.interactions().pairedStepCount(), 600u / 3);
+    }
 }
 
 TEST(QuietSteps, AMoveThatLeavesTheForcesAloneGetsTheLoopsMG) {
