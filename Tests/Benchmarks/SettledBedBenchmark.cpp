@@ -19,7 +19,8 @@
 /// one DPMBase::quietTimeSteps call: the next step's drift in this step's force loop, on one thread
 /// or two also two steps per pass where they can (paired steps), on several threads the steps of
 /// a balancer window in one thread-team job; the other variants call timeStep() once per step) or
-/// `unpaired` (with `quiet`: paired steps off). Parts joined by '+' apply together (`--compare
+/// `unpaired` (with `quiet`: paired steps off) or `share<F>` (two threads with member 0's share of
+/// the particles fixed at F instead of the balancer's). Parts joined by '+' apply together (`--compare
 /// threads1+quiet,threads2+quiet`). Besides each variant's median, it
 /// prints the median of the per-round ratios to the first variant: a round's repeats run within
 /// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
@@ -89,6 +90,7 @@ struct Variant {
     PairLoop pairLoop = PairLoop::automatic; ///< the pair loop (PairLoopChooser.h)
     bool quiet = false;                      ///< a repeat's steps in one quietTimeSteps call
     bool pairedSteps = true;                 ///< quiet steps may pair (InteractionHandler::setPairedSteps)
+    double firstShare = 0.0; ///< member 0's fixed share of the particles on two threads; 0 = the balancer's
 };
 
 const char* pairLoopName(PairLoop loop) {
@@ -149,6 +151,8 @@ void applyVariantPart(Variant& variant, const std::string& name) {
         variant.quiet = true;
     } else if (name == "unpaired") {
         variant.pairedSteps = false;
+    } else if (name.rfind("share", 0) == 0) {
+        variant.firstShare = numberAfter(5, 0.05, 0.95, "member 0's share");
     } else if (name.rfind("chunk", 0) == 0) {
         variant.forceChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
         if (variant.forceChunk % wallSumBlock != 0) {
@@ -158,7 +162,7 @@ void applyVariantPart(Variant& variant, const std::string& name) {
     } else {
         throw std::invalid_argument("unknown variant '" + name +
                                     "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>, "
-                                    "rows, branchfree, quiet, unpaired)");
+                                    "rows, branchfree, quiet, unpaired, share<F>)");
     }
 }
 
@@ -362,8 +366,9 @@ int main(int argc, char** argv) {
         "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter), chunk<N> (force "
         "loops in chunks of N particles, a multiple of 64), rows / branchfree (that pair loop, not the "
         "automatic choice), quiet (a repeat's steps in one quietTimeSteps call), unpaired (quiet steps "
-        "without paired steps)")("scratch", po::value(&settings.scratch)->default_value(settings.scratch),
-                                 "folder for the vtk<N> variants' frames")(
+        "without paired steps), share<F> (two threads, member 0's share fixed at F)")(
+        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
+        "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
         "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
@@ -432,6 +437,10 @@ int main(int argc, char** argv) {
         std::stringstream list(settings.compare);
         for (std::string name; std::getline(list, name, ',');) {
             variants.push_back(parseVariant(name));
+            const Variant& variant = variants.back();
+            if (variant.firstShare > 0.0 && (variant.threads > 0 ? variant.threads : settings.threads) != 2) {
+                throw std::invalid_argument("variant '" + name + "': share<F> needs two threads");
+            }
         }
     } catch (const std::exception& error) {
         std::cerr << "error: --compare: " << error.what() << "\n";
@@ -463,6 +472,9 @@ int main(int argc, char** argv) {
         copy.interactions().setThreadCount(threads);
         if (settings.equalShares) {
             copy.interactions().fixThreadShares(std::vector<double>(threads, 1.0 / threads));
+        }
+        if (variant.firstShare > 0.0) {
+            copy.interactions().fixThreadShares({variant.firstShare, 1.0 - variant.firstShare});
         }
         copy.setupInitialConditions();
         if (variant.skinFraction > 0.0) {
