@@ -531,8 +531,9 @@ TEST(QuietSteps, ASecondStepWhoseListsWentStaleStopsTheRunInsteadOfMissingContac
     EXPECT_THROW(withMargin.interactions().setPairedStepsMargin(std::nan(""), 0.0), std::invalid_argument);
 }
 
-/// A cube of 5 x 5 x 5 grains at rest, each overlapping its neighbours by 2 % of a diameter:
-/// released, it bursts apart from speeds of zero.
+/// A cube of 5 x 5 x 5 grains at rest, each overlapping its neighbours by 2 % of a diameter, in a
+/// box a tenth of a diameter wider on each side: released, it bursts apart from speeds of zero
+/// against the walls and keeps colliding.
 class CompressedCube : public DPMBase {
 public:
     explicit CompressedCube(unsigned threads) { interactions().setThreadCount(threads); }
@@ -542,9 +543,15 @@ public:
         law.restitution = 0.9;
         law.slidingFriction = 0.5;
         const auto grain = species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
-        walls().emplace<InfiniteWall>("base", grain, Vec3(0, 0, -1), Vec3(0, 0, 0));
         const double diameter = 0.004;
         const double spacing = 0.98 * diameter;
+        const double low = 0.05 - 0.6 * diameter;
+        const double high = 0.05 + 4 * spacing + 0.6 * diameter;
+        walls().emplace<InfiniteWall>("base", grain, Vec3(0, 0, -1), Vec3(0, 0, 0.4 * diameter));
+        walls().emplace<InfiniteWall>("x0", grain, Vec3(-1, 0, 0), Vec3(low, 0, 0));
+        walls().emplace<InfiniteWall>("x1", grain, Vec3(1, 0, 0), Vec3(high, 0, 0));
+        walls().emplace<InfiniteWall>("y0", grain, Vec3(0, -1, 0), Vec3(0, low, 0));
+        walls().emplace<InfiniteWall>("y1", grain, Vec3(0, 1, 0), Vec3(0, high, 0));
         for (int x = 0; x < 5; ++x) {
             for (int y = 0; y < 5; ++y) {
                 for (int z = 0; z < 5; ++z) {
@@ -568,11 +575,15 @@ TEST(QuietSteps, ABurstFromRestGivesTheBitsOfSingleSteps) {
     }
     EXPECT_GT(single.interactions().rebuildCount(), 3u) << "the burst outruns the skin";
     for (const unsigned threads : {1u, 2u}) {
-        CompressedCube quiet(threads);
-        quiet.quietTimeSteps(600);
-        SCOPED_TRACE(std::to_string(threads) + " threads");
-        expectSameState(single, quiet);
-        EXPECT_GT(2 * quiet.interactions().pairedStepCount(), 600u / 3);
+        for (const std::uint32_t chunk : {InteractionHandler::defaultForceChunk, std::uint32_t{64}}) {
+            // (In chunks of 64 the second step of a pair trails the first by a chunk.)
+            CompressedCube quiet(threads);
+            quiet.interactions().setForceChunk(chunk);
+            quiet.quietTimeSteps(600);
+            SCOPED_TRACE(std::to_string(threads) + " threads, chunks of " + std::to_string(chunk));
+            expectSameState(single, quiet);
+            EXPECT_GT(2 * quiet.interactions().pairedStepCount(), 600u / 3);
+        }
     }
 }
 
