@@ -568,7 +568,7 @@ TEST(QuietSteps, ABurstFromRestGivesTheBitsOfSingleSteps) {
     // for. Every pair's first step is at least a stretch's second, so the last drift, 16 times
     // over, already bounds the next one's growth (even with no margin at all this burst stays
     // within the lists: checked). Quiet steps on one and two threads must give the single steps'
-    // bits and pair most steps.
+    // bits and pair more than a third of their steps.
     CompressedCube single(1);
     for (int k = 0; k < 600; ++k) {
         single.timeStep();
