@@ -13,6 +13,7 @@
 #include "Interactions/ThreadRangeBalancer.h"
 #include "Interactions/WallBlockSums.h"
 #include "Parallel/PassSignal.h"
+#include "Parallel/RaisedFlag.h"
 #include "Parallel/ThreadTeam.h"
 #include "Particles/ParticleHandler.h"
 #include "Species/SpeciesHandler.h"
@@ -490,7 +491,16 @@ private:
         /// Each wall's force and torque summed over the blocks of this range and all lower ones,
         /// in block order (WallBlockSums.h); the last range's are the walls' totals.
         std::vector<WallSum> wallTotals;
-        std::exception_ptr failure; ///< what this thread's part of the step threw (none may pass a barrier)
+        /// What this thread's part of the job threw, read once the job is over.
+        std::exception_ptr failure;
+        /// Raised with `failure`: what the other threads read during the job (none may pass a
+        /// barrier once it is raised).
+        RaisedFlag failed;
+        /// Keeps `error` for after the job and tells the other threads.
+        void fail(std::exception_ptr error) {
+            failure = std::move(error);
+            failed.raise();
+        }
         alignas(64) unsigned char padding[256];
     };
     std::vector<ForceScratch> scratch_ = std::vector<ForceScratch>(1);

@@ -167,6 +167,7 @@ void InteractionHandler::computeForcesInParallel(
         ++forcePass_; // the number the threads' signals are raised for in this step
         for (ForceScratch& scratch : scratch_) {
             scratch.failure = nullptr;
+            scratch.failed.lower();
             scratch.moved[0] = scratch.moved[1] = scratch.moved[2] = DisplacementCheck{};
         }
         // Whether the step member 0 has just started may be paired with the next as far as the
@@ -211,7 +212,7 @@ void InteractionHandler::computeForcesInParallel(
                                           pairLoop_.sameLoopFor(2);
                         timing = startPairLoop();
                     } catch (...) {
-                        scratch_[0].failure = std::current_exception();
+                        scratch_[0].fail(std::current_exception());
                     }
                     // Member 0's share leaves room for this work only where the others have work
                     // to do meanwhile, their move; moved ahead, they wait for it at the barrier,
@@ -284,7 +285,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
     const auto teams = static_cast<unsigned>(scratch_.size());
     auto anyFailure = [&] {
         return std::any_of(scratch_.begin(), scratch_.end(),
-                           [](const ForceScratch& s) { return bool(s.failure); });
+                           [](const ForceScratch& s) { return s.failed.isRaised(); });
     };
     DisplacementCheck all; // every range's move
     if (move != nullptr) {
@@ -316,7 +317,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                 decideOnSecondStepOfPair(particles, walls, bound, second, timeStep);
             } catch (...) {
                 if (team == 0) {
-                    scratch_[0].failure = std::current_exception();
+                    scratch_[0].fail(std::current_exception());
                 }
                 return false;
             }
@@ -339,7 +340,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                         rebuildIfNeeded(particles, walls, decidedSquared) ? 0.0 : decidedSquared;
                     prepareParallelBuffers(particles, walls, Friction);
                 } catch (...) {
-                    scratch_[0].failure = std::current_exception();
+                    scratch_[0].fail(std::current_exception());
                 }
             }
             threadTeam.barrier(team); // every thread sees the new lists, or the failure
@@ -372,7 +373,7 @@ bool InteractionHandler::stepOnThread(ParticleHandler& particles, WallHandler& w
                                            stepEnds);
         }
     } catch (...) {
-        scratch_[team].failure = std::current_exception(); // seen by all at the next barrier
+        scratch_[team].fail(std::current_exception()); // seen by all at the next barrier
         // The others must not wait for this range's results forever: they go on with whatever
         // the buffers hold, and the step's results are thrown away at that barrier.
         const std::uint64_t lastPass = forcePass_ + (paired ? 1 : 0);
