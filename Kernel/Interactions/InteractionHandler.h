@@ -23,6 +23,7 @@
 #include <exception>
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace janssen {
@@ -109,6 +110,9 @@ public:
     void fixThreadShares(std::vector<double> shares) { balancer_.fixShares(std::move(shares)); }
     /// The threads' current shares of the particles.
     const std::vector<double>& threadShares() const { return balancer_.shares(); }
+    /// Steps between the balancer's updates of the shares (ThreadRangeBalancer::setWindow); a quiet
+    /// job on several threads lasts at most one window.
+    void setBalancerWindow(unsigned steps) { balancer_.setWindow(steps); }
 
     /// Renumbers the particles in the order of their linked cell (particles close in space become
     /// close in memory, and each thread's index range a compact region), keeping every spring and

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace janssen {
 
@@ -12,6 +13,18 @@ void ThreadRangeBalancer::reset(unsigned teams) {
     samples_.assign(teams, WindowSamples{});
     speed_.assign(teams, 0.0);
     steps_ = 0;
+}
+
+void ThreadRangeBalancer::setWindow(unsigned steps) {
+    if (steps < 1 || steps > maxWindow) {
+        throw std::invalid_argument("thread balancer: the window must be 1 to " + std::to_string(maxWindow) +
+                                    " steps, got " + std::to_string(steps));
+    }
+    window_ = steps;
+    steps_ = 0;
+    for (WindowSamples& samples : samples_) {
+        samples.count = 0;
+    }
 }
 
 const std::vector<std::int64_t>& ThreadRangeBalancer::ranges(std::size_t particleCount, unsigned teams) {
@@ -44,13 +57,13 @@ void ThreadRangeBalancer::record(unsigned team, double seconds) {
     samples.otherSeconds = 0.0;
     const auto particles = static_cast<double>(start_[team + 1] - start_[team]);
     // An empty range or a step too short for the clock measures nothing.
-    if (particles > 0.0 && busy > 0.0 && samples.count < window) {
+    if (particles > 0.0 && busy > 0.0 && samples.count < window_) {
         samples.speed[samples.count++] = particles / busy;
     }
 }
 
 void ThreadRangeBalancer::endStep() {
-    if (fixed_ || ++steps_ < window) {
+    if (fixed_ || ++steps_ < window_) {
         return;
     }
     const std::size_t teams = shares_.size();

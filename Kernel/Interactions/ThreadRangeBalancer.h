@@ -28,8 +28,10 @@ namespace janssen {
 /// Contiguous particle ranges for the threads, sized by their measured speeds (see the file comment).
 class ThreadRangeBalancer {
 public:
-    /// Steps between updates of the shares.
-    static constexpr unsigned window = 64;
+    /// Steps between updates of the shares, unless setWindow says otherwise.
+    static constexpr unsigned defaultWindow = 64;
+    /// The longest window setWindow takes.
+    static constexpr unsigned maxWindow = 1024;
     /// Every range but the last starts at a multiple of this many particles, so that each block
     /// of the wall sums (WallBlockSums.h) lies in one range.
     static constexpr std::int64_t alignment = wallSumBlock;
@@ -57,8 +59,14 @@ public:
 
     /// How many more steps (endStep calls) the shares, and with them the ranges, stay as they are.
     std::uint64_t stepsBeforeUpdate() const {
-        return fixed_ ? std::numeric_limits<std::uint64_t>::max() : window - std::min(steps_, window - 1);
+        return fixed_ ? std::numeric_limits<std::uint64_t>::max() : window_ - std::min(steps_, window_ - 1);
     }
+
+    /// Steps between updates of the shares.
+    unsigned window() const { return window_; }
+    /// Sets the steps between updates of the shares, in [1, maxWindow]; the window under way
+    /// starts again. A quiet job on several threads lasts at most one window.
+    void setWindow(unsigned steps);
 
     /// Ends a step: every `window` steps, moves the shares halfway towards each thread's median
     /// speed over the window's steps (particles per second), unless the shares are fixed.
@@ -81,13 +89,14 @@ private:
     /// One thread's speeds (particles per second) in the steps of this window, on cache lines of
     /// their own (each thread records its own in every step).
     struct alignas(64) WindowSamples {
-        std::array<double, window> speed{};
+        std::array<double, maxWindow> speed{};
         unsigned count = 0;
         double otherSeconds = 0.0; ///< recordOtherWork's, not yet in a sample
     };
     std::vector<WindowSamples> samples_;
     std::vector<double> speed_; ///< each thread's median speed (no allocation per window)
     unsigned steps_ = 0;
+    unsigned window_ = defaultWindow;
     bool fixed_ = false;
 };
 

@@ -14,7 +14,7 @@
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
 ///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
 ///     [--pair-loop automatic|rows|branch-free] [--stepping quiet|unpaired|single]
-///     [--paired-skin-fraction f]
+///     [--paired-skin-fraction f] [--balancer-window N]
 ///
 /// `--stepping quiet` (the default) takes each repeat's steps in one DPMBase::quietTimeSteps call
 /// (no output runs between them, and the next step's drift is done in this step's force loop; on
@@ -206,6 +206,8 @@ struct BedSettings {
     bool pairedSteps = true; ///< quiet steps may pair (InteractionHandler::setPairedSteps)
     /// The skin share of the margin paired steps need (InteractionHandler::setPairedStepsMargin).
     double pairedSkinFraction = InteractionHandler::defaultPairedSkinFraction;
+    /// Steps between the thread balancer's updates (InteractionHandler::setBalancerWindow).
+    unsigned balancerWindow = ThreadRangeBalancer::defaultWindow;
 };
 
 /// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
@@ -219,6 +221,7 @@ std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies,
     tiled->interactions().setPairedSteps(settings.pairedSteps);
     tiled->interactions().setPairedStepsMargin(InteractionHandler::defaultPairedSpeedFactor,
                                                settings.pairedSkinFraction);
+    tiled->interactions().setBalancerWindow(settings.balancerWindow);
     tiled->initialize();
     if (settings.sortInterval > 0) {
         tiled->setSortInterval(settings.sortInterval);
@@ -383,7 +386,10 @@ int main(int argc, char** argv) {
         "particles per chunk of the force loops (a multiple of 64)")(
         "paired-skin-fraction",
         po::value(&settings.pairedSkinFraction)->default_value(settings.pairedSkinFraction),
-        "the share of the skin by which the lists must hold before two steps are paired");
+        "the share of the skin by which the lists must hold before two steps are paired")(
+        "balancer-window", po::value(&settings.balancerWindow)->default_value(settings.balancerWindow),
+        "steps between the thread balancer's updates of the shares (1 to 1024; a quiet job on several "
+        "threads lasts one window)");
     try {
         if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;

@@ -20,10 +20,11 @@
 /// or two also two steps per pass where they can (paired steps), on several threads the steps of
 /// a balancer window in one thread-team job; the other variants call timeStep() once per step) or
 /// `unpaired` (with `quiet`: paired steps off) or `share<F>` (two threads with member 0's share of
-/// the particles fixed at F instead of the balancer's). Parts joined by '+' apply together (`--compare
-/// threads1+quiet,threads2+quiet`). Besides each variant's median, it
-/// prints the median of the per-round ratios to the first variant: a round's repeats run within
-/// seconds of each other, so that ratio is the one the machine's changes of speed disturb least
+/// the particles fixed at F instead of the balancer's) or `window<N>` (the thread balancer's shares
+/// updated every N steps, ThreadRangeBalancer::setWindow; a quiet job lasts one window). Parts joined by '+'
+/// apply together (`--compare threads1+quiet,threads2+quiet`). Besides each variant's median, it prints the
+/// median of the per-round ratios to the first variant: a round's repeats run within seconds of each other,
+/// so that ratio is the one the machine's changes of speed disturb least
 /// (`--compare threads1,threads2` measures what a second thread gives).
 /// `--micro` times two parts of a step in isolation on the bed: the rotational half of the kicks,
 /// and the per-wall force and torque sums in the wall-contact loop.
@@ -91,6 +92,7 @@ struct Variant {
     bool quiet = false;                      ///< a repeat's steps in one quietTimeSteps call
     bool pairedSteps = true;                 ///< quiet steps may pair (InteractionHandler::setPairedSteps)
     double firstShare = 0.0; ///< member 0's fixed share of the particles on two threads; 0 = the balancer's
+    unsigned balancerWindow = 0; ///< steps between the thread balancer's updates; 0 = the default
 };
 
 const char* pairLoopName(PairLoop loop) {
@@ -153,6 +155,9 @@ void applyVariantPart(Variant& variant, const std::string& name) {
         variant.pairedSteps = false;
     } else if (name.rfind("share", 0) == 0) {
         variant.firstShare = numberAfter(5, 0.05, 0.95, "member 0's share");
+    } else if (name.rfind("window", 0) == 0) {
+        variant.balancerWindow =
+            static_cast<unsigned>(whole(6, ThreadRangeBalancer::maxWindow, "the balancer window in steps"));
     } else if (name.rfind("chunk", 0) == 0) {
         variant.forceChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
         if (variant.forceChunk % wallSumBlock != 0) {
@@ -162,7 +167,7 @@ void applyVariantPart(Variant& variant, const std::string& name) {
     } else {
         throw std::invalid_argument("unknown variant '" + name +
                                     "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>, "
-                                    "rows, branchfree, quiet, unpaired, share<F>)");
+                                    "rows, branchfree, quiet, unpaired, share<F>, window<N>)");
     }
 }
 
@@ -366,7 +371,8 @@ int main(int argc, char** argv) {
         "threads<N> (N threads), skin<F> (Verlet skin F x the largest diameter), chunk<N> (force "
         "loops in chunks of N particles, a multiple of 64), rows / branchfree (that pair loop, not the "
         "automatic choice), quiet (a repeat's steps in one quietTimeSteps call), unpaired (quiet steps "
-        "without paired steps), share<F> (two threads, member 0's share fixed at F)")(
+        "without paired steps), share<F> (two threads, member 0's share fixed at F), window<N> (the thread "
+        "balancer's shares updated every N steps)")(
         "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
         "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
@@ -475,6 +481,9 @@ int main(int argc, char** argv) {
         }
         if (variant.firstShare > 0.0) {
             copy.interactions().fixThreadShares({variant.firstShare, 1.0 - variant.firstShare});
+        }
+        if (variant.balancerWindow > 0) {
+            copy.interactions().setBalancerWindow(variant.balancerWindow);
         }
         copy.setupInitialConditions();
         if (variant.skinFraction > 0.0) {

@@ -11,17 +11,23 @@ using namespace janssen;
 
 namespace {
 
-/// Runs `windows` balancing windows in which thread t needs secondsPerParticle[t] per particle.
-void simulate(ThreadRangeBalancer& balancer, std::size_t particles,
-              const std::vector<double>& secondsPerParticle, unsigned windows) {
+/// Runs `steps` steps in which thread t needs secondsPerParticle[t] per particle.
+void simulateSteps(ThreadRangeBalancer& balancer, std::size_t particles,
+                   const std::vector<double>& secondsPerParticle, unsigned steps) {
     const auto teams = static_cast<unsigned>(secondsPerParticle.size());
-    for (unsigned step = 0; step < windows * ThreadRangeBalancer::window; ++step) {
+    for (unsigned step = 0; step < steps; ++step) {
         const std::vector<std::int64_t> start = balancer.ranges(particles, teams);
         for (unsigned t = 0; t < teams; ++t) {
             balancer.record(t, secondsPerParticle[t] * static_cast<double>(start[t + 1] - start[t]));
         }
         balancer.endStep();
     }
+}
+
+/// Runs `windows` balancing windows in which thread t needs secondsPerParticle[t] per particle.
+void simulate(ThreadRangeBalancer& balancer, std::size_t particles,
+              const std::vector<double>& secondsPerParticle, unsigned windows) {
+    simulateSteps(balancer, particles, secondsPerParticle, windows * balancer.window());
 }
 
 } // namespace
@@ -61,7 +67,7 @@ TEST(ThreadRangeBalancer, ASingleDisturbedStepDoesNotMoveTheShares) {
     // took its core away): the median speed ignores it, where a sum of the window's times would
     // have measured thread 1 at 64 / 163 of thread 0's speed and moved its share to 0.39.
     ThreadRangeBalancer balancer;
-    for (unsigned step = 0; step < ThreadRangeBalancer::window; ++step) {
+    for (unsigned step = 0; step < ThreadRangeBalancer::defaultWindow; ++step) {
         const std::vector<std::int64_t> start = balancer.ranges(3000, 2);
         for (unsigned t = 0; t < 2; ++t) {
             const double slowdown = t == 1 && step == 10 ? 100.0 : 1.0;
@@ -94,4 +100,21 @@ TEST(ThreadRangeBalancer, FixedSharesStayAndBadSharesAreRefused) {
     EXPECT_THROW(balancer.fixShares({-0.5, 1.5}), std::invalid_argument);
     balancer.fixShares({});
     EXPECT_DOUBLE_EQ(balancer.shares()[0], 0.5);
+}
+
+TEST(ThreadRangeBalancer, ASetWindowMovesTheSharesEveryThatManyStepsAndNoSooner) {
+    ThreadRangeBalancer balancer;
+    EXPECT_EQ(balancer.window(), ThreadRangeBalancer::defaultWindow);
+    balancer.setWindow(200);
+    EXPECT_EQ(balancer.stepsBeforeUpdate(), 200u);
+    // Thread 0 twice as slow: the shares stay equal for 199 steps, then move halfway to 1/3.
+    simulateSteps(balancer, 3000, {2e-9, 1e-9}, 199);
+    EXPECT_NEAR(balancer.shares()[0], 0.5, 1e-12);
+    EXPECT_EQ(balancer.stepsBeforeUpdate(), 1u);
+    simulateSteps(balancer, 3000, {2e-9, 1e-9}, 1);
+    EXPECT_NEAR(balancer.shares()[0], 0.5 * (0.5 + 1.0 / 3.0), 1e-3);
+    EXPECT_EQ(balancer.stepsBeforeUpdate(), 200u);
+    EXPECT_THROW(balancer.setWindow(0), std::invalid_argument);
+    EXPECT_THROW(balancer.setWindow(ThreadRangeBalancer::maxWindow + 1), std::invalid_argument);
+    EXPECT_EQ(balancer.window(), 200u) << "a refused window leaves the window as it was";
 }
