@@ -13,7 +13,11 @@ it. Everything the benchmarks print goes to a log next to the table.
 Default (about 5 minutes on the 2-core machine): one thread (core 0), two threads against one,
 the moving wall against the settled bed (core 0), and the thread-independence tests. Before the
 first round and after the last, host-gaps-benchmark measures for 2 s how much of the cores the
-machine takes away (a line below the table, no target: the two-thread figures depend on it).
+machine takes away (a line below the table, no target: the two-thread figures depend on it). Each
+round also runs two one-thread benchmarks at once, one pinned to each core, and reports (below the
+table, no target) what they give together against one alone, and what two threads give against
+them: what two cores give with no split and no synchronisation, for telling a sitting whose
+cores slow each other down from a kernel that waits.
 --lammps adds the LAMMPS comparison (Tests/Benchmarks/lammps; installs Debian's lammps if missing;
 about 3 minutes); --scaling adds the scaling benchmark from 1e3 to 1e6 grains on one and two
 threads (flat cost and memory; about 3 minutes, 1.2 GB). Exit code 1 if a target is missed in
@@ -58,6 +62,32 @@ class Sitting:
         if result.returncode != 0:
             sys.exit(f"error: {' '.join(command)} failed (exit code {result.returncode}); see {self.log.name}")
         return result.stdout
+
+    def run_at_once(self, command, cores):
+        """Runs one copy of command per core, pinned, all at the same time; their outputs in order."""
+        stamp = datetime.datetime.now().strftime("%H:%M:%S")
+        pinned = [(["taskset", "-c", str(core)] if shutil.which("taskset") else []) + command for core in cores]
+        processes = [subprocess.Popen(c, cwd=self.work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                     for c in pinned]
+        outputs = [p.communicate()[0] for p in processes]
+        for c, p, output in zip(pinned, processes, outputs):
+            self.log.write(f"### {stamp} (at once) {' '.join(c)}\n{output}")
+            if p.returncode != 0:
+                sys.exit(f"error: {' '.join(c)} failed (exit code {p.returncode}); see {self.log.name}")
+        self.log.flush()
+        return outputs
+
+
+class Figure:
+    """A figure per round with no bound: reported below the targets, for reading them."""
+
+    def __init__(self, name):
+        self.name, self.values = name, []
+
+    def row(self):
+        figures = ", ".join(f"{v:.4g}" for v in self.values)
+        return (f"| {self.name} | {statistics.median(self.values):.4g} | "
+                f"{min(self.values):.4g}-{max(self.values):.4g} ({figures}) |")
 
 
 def variant_medians(output):
@@ -148,6 +178,13 @@ def main():
     lammps = Target("JanssenDPM / LAMMPS, one core", 2.0)
     flat = {t: Target(f"flat cost, {t} thread{'s' if t > 1 else ''}: largest / smallest", 1.3, at_least=False)
             for t in (1, 2)}
+    # What two cores give with no split and no synchronisation: two one-thread runs at once, one per
+    # core, against one alone. The two-thread ratio cannot beat it by much (each run has all of its
+    # core's caches), so it tells a sitting whose cores slow each other down from a kernel that waits.
+    ceiling = Figure("two one-thread runs at once, one per core, / one alone (single steps)")
+    ceiling_quiet = Figure("two one-thread runs at once, one per core, / one alone (quiet steps)")
+    share_of_ceiling = Figure("two threads / two one-thread runs at once (single steps)")
+    share_of_ceiling_quiet = Figure("two threads / two one-thread runs at once (quiet steps)")
     memory = {t: Target(f"memory, {t} thread{'s' if t > 1 else ''}, largest over the sizes (peak RSS or heap growth)",
                         1024, at_least=False,
                         unit=" B/particle") for t in (1, 2)}
@@ -169,6 +206,14 @@ def main():
              "--repeats", "8"]))
         two_threads.values.append(medians["threads2"] / medians["threads1"])
         two_threads_quiet.values.append(medians["threads2+quiet"] / medians["threads1+quiet"])
+
+        at_once = [variant_medians(output) for output in sitting.run_at_once(
+            [SETTLED, "--compare", "threads1,threads1+quiet", "--steps", "3000", "--repeats", "6"], cores=(0, 1))]
+        for variant, ratio, share in (("threads1", ceiling, share_of_ceiling),
+                                      ("threads1+quiet", ceiling_quiet, share_of_ceiling_quiet)):
+            together = sum(m[variant] for m in at_once)
+            ratio.values.append(together / medians[variant])
+            share.values.append(medians[variant.replace("threads1", "threads2")] / together)
 
         settled = last_rate(sitting.run([SETTLED, "--steps", "3000", "--repeats", "4"], pin_core=0))
         moving = last_rate(sitting.run([SETTLED, "--steps", "3000", "--repeats", "4", "--wall-velocity", "0.1"],
@@ -217,6 +262,8 @@ def main():
     lines += [t.row() for t in targets]
     lines.append(f"| results independent of the thread count (bitwise; `ctest -R \"ThreadIndependence|QuietSteps\"`) | "
                  f"{summary.group(0) if summary else 'no tests ran'} | | {'met' if independent else '**missed**'} |")
+    lines += ["", "| figure (no target) | median | range (each round) |", "| --- | --- | --- |"]
+    lines += [f.row() for f in (ceiling, ceiling_quiet, share_of_ceiling, share_of_ceiling_quiet)]
     lines += ["", f"Time the machine took from the cores (host-gaps-benchmark, 2 s, gaps over 20 us), before the "
               f"rounds: {host_gaps[0]}; after them: {host_gaps[1]}."]
     table = "\n".join(lines) + "\n"
