@@ -388,8 +388,10 @@ int main(int argc, char** argv) {
         po::value(&settings.pairedSkinFraction)->default_value(settings.pairedSkinFraction),
         "the share of the skin by which the lists must hold before two steps are paired")(
         "balancer-window", po::value(&settings.balancerWindow)->default_value(settings.balancerWindow),
-        "steps between the thread balancer's updates of the shares (1 to 1024; a quiet job on several "
-        "threads lasts one window)");
+        ("steps between the thread balancer's updates of the shares (1 to " +
+         std::to_string(ThreadRangeBalancer::maxWindow) +
+         "; a quiet job on several threads lasts one window)")
+            .c_str());
     try {
         if (parseOptionsOrPrintHelp(argc, argv, options)) {
             return 0;

@@ -21,10 +21,13 @@
 /// a balancer window in one thread-team job; the other variants call timeStep() once per step) or
 /// `unpaired` (with `quiet`: paired steps off) or `share<F>` (two threads with member 0's share of
 /// the particles fixed at F instead of the balancer's) or `window<N>` (the thread balancer's shares
-/// updated every N steps, ThreadRangeBalancer::setWindow; a quiet job lasts one window). Parts joined by '+'
-/// apply together (`--compare threads1+quiet,threads2+quiet`). Besides each variant's median, it prints the
-/// median of the per-round ratios to the first variant: a round's repeats run within seconds of each other,
-/// so that ratio is the one the machine's changes of speed disturb least
+/// updated every N steps, ThreadRangeBalancer::setWindow; a quiet job lasts one window) or
+/// `separate` (two copies of the bed at once, each on one thread of its own, the two pinned to the
+/// process's first two cores; the rate counts both copies' particle-timesteps: what two cores give
+/// with no split and no synchronisation, against which `threads2` is read). Parts joined by '+'
+/// apply together (`--compare threads1+quiet,threads2+quiet,separate+quiet`). Besides each variant's median,
+/// it prints the median of the per-round ratios to the first variant: a round's repeats run within seconds of
+/// each other, so that ratio is the one the machine's changes of speed disturb least
 /// (`--compare threads1,threads2` measures what a second thread gives).
 /// `--micro` times two parts of a step in isolation on the bed: the rotational half of the kicks,
 /// and the per-wall force and torque sums in the wall-contact loop.
@@ -41,6 +44,9 @@
 
 #include <boost/program_options.hpp>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -52,6 +58,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace po = boost::program_options;
@@ -93,6 +100,7 @@ struct Variant {
     bool pairedSteps = true;                 ///< quiet steps may pair (InteractionHandler::setPairedSteps)
     double firstShare = 0.0; ///< member 0's fixed share of the particles on two threads; 0 = the balancer's
     unsigned balancerWindow = 0; ///< steps between the thread balancer's updates; 0 = the default
+    bool separate = false;       ///< two one-thread copies at once, one per core
 };
 
 const char* pairLoopName(PairLoop loop) {
@@ -158,6 +166,8 @@ void applyVariantPart(Variant& variant, const std::string& name) {
     } else if (name.rfind("window", 0) == 0) {
         variant.balancerWindow =
             static_cast<unsigned>(whole(6, ThreadRangeBalancer::maxWindow, "the balancer window in steps"));
+    } else if (name == "separate") {
+        variant.separate = true;
     } else if (name.rfind("chunk", 0) == 0) {
         variant.forceChunk = static_cast<std::uint32_t>(whole(5, 1 << 30, "the chunk in particles"));
         if (variant.forceChunk % wallSumBlock != 0) {
@@ -167,7 +177,7 @@ void applyVariantPart(Variant& variant, const std::string& name) {
     } else {
         throw std::invalid_argument("unknown variant '" + name +
                                     "' (base, frictionless, vtk<N>, cg<N>, threads<N>, skin<F>, chunk<N>, "
-                                    "rows, branchfree, quiet, unpaired, share<F>, window<N>)");
+                                    "rows, branchfree, quiet, unpaired, share<F>, window<N>, separate)");
     }
 }
 
@@ -182,6 +192,29 @@ Variant parseVariant(const std::string& name) {
         start = end + 1;
     }
     return variant;
+}
+
+/// The first two cores this process may run on (fewer if it may run on fewer).
+std::vector<int> firstTwoCores() {
+    std::vector<int> cores;
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    if (sched_getaffinity(0, sizeof(allowed), &allowed) == 0) {
+        for (int cpu = 0; cpu < CPU_SETSIZE && cores.size() < 2; ++cpu) {
+            if (CPU_ISSET(cpu, &allowed)) {
+                cores.push_back(cpu);
+            }
+        }
+    }
+    return cores;
+}
+
+/// Keeps the calling thread on one core (a `separate` variant's copies must not share one).
+void pinThisThreadTo(int core) {
+    cpu_set_t only;
+    CPU_ZERO(&only);
+    CPU_SET(core, &only);
+    pthread_setaffinity_np(pthread_self(), sizeof(only), &only);
 }
 
 /// The bed as a LAMMPS data file (atom_style sphere: id type diameter density x y z), so that
@@ -249,6 +282,17 @@ double median(std::vector<double> values) {
     std::sort(values.begin(), values.end());
     const std::size_t n = values.size();
     return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+/// A repeat's steps with nothing between them: in one quietTimeSteps call, or one timeStep() each.
+void stepWithoutOutput(PaperBed& bed, std::size_t steps, bool quiet) {
+    if (quiet) {
+        bed.quietTimeSteps(steps);
+        return;
+    }
+    for (std::size_t s = 0; s < steps; ++s) {
+        bed.timeStep();
+    }
 }
 
 /// Times the rotational half of the kicks, and the per-wall force and torque sums of the wall
@@ -372,9 +416,10 @@ int main(int argc, char** argv) {
         "loops in chunks of N particles, a multiple of 64), rows / branchfree (that pair loop, not the "
         "automatic choice), quiet (a repeat's steps in one quietTimeSteps call), unpaired (quiet steps "
         "without paired steps), share<F> (two threads, member 0's share fixed at F), window<N> (the thread "
-        "balancer's shares updated every N steps)")(
-        "scratch", po::value(&settings.scratch)->default_value(settings.scratch),
-        "folder for the vtk<N> variants' frames")(
+        "balancer's shares updated every N steps), separate (two copies at once, one thread and one core "
+        "each; the rate counts both)")("scratch",
+                                       po::value(&settings.scratch)->default_value(settings.scratch),
+                                       "folder for the vtk<N> variants' frames")(
         "equal-shares", po::bool_switch(&settings.equalShares),
         "give the threads equal particle ranges instead of balancing them by measured speed")(
         "micro", po::bool_switch(&settings.micro),
@@ -447,6 +492,15 @@ int main(int argc, char** argv) {
             if (variant.firstShare > 0.0 && (variant.threads > 0 ? variant.threads : settings.threads) != 2) {
                 throw std::invalid_argument("variant '" + name + "': share<F> needs two threads");
             }
+            if (variant.separate && (variant.threads > 0 || variant.firstShare > 0.0 ||
+                                     variant.vtkEvery > 0 || variant.cgEvery > 0)) {
+                throw std::invalid_argument("variant '" + name +
+                                            "': separate runs one thread per copy, with no output "
+                                            "(no threads<N>, share<F>, vtk<N> or cg<N>)");
+            }
+            if (variant.separate && firstTwoCores().size() < 2) {
+                throw std::invalid_argument("variant '" + name + "': separate needs two cores");
+            }
         }
     } catch (const std::exception& error) {
         std::cerr << "error: --compare: " << error.what() << "\n";
@@ -461,6 +515,7 @@ int main(int argc, char** argv) {
     struct Run {
         Variant variant;
         std::unique_ptr<PaperBed> bed;
+        std::unique_ptr<PaperBed> twin; ///< the second copy of a `separate` variant
         std::optional<VtkTimeSeries> vtk;
         std::optional<CoarseGraining> cg;
         std::vector<double> rates;
@@ -469,12 +524,13 @@ int main(int argc, char** argv) {
     };
     std::vector<Run> runs;
     const RestartData restart = readRestartFile(settings.bedFile);
-    for (const Variant& variant : variants) {
-        Run run;
-        run.variant = variant;
-        run.bed = std::make_unique<PaperBed>(settings, variant.friction);
-        PaperBed& copy = *run.bed;
-        const unsigned threads = variant.threads > 0 ? variant.threads : settings.threads;
+    // A copy of the bed as the variant runs it, at rest where the restart file left it.
+    const auto prepareBed = [&](const Variant& variant) {
+        auto prepared = std::make_unique<PaperBed>(settings, variant.friction);
+        PaperBed& copy = *prepared;
+        const unsigned threads = variant.separate      ? 1
+                                 : variant.threads > 0 ? variant.threads
+                                                       : settings.threads;
         copy.interactions().setThreadCount(threads);
         if (settings.equalShares) {
             copy.interactions().fixThreadShares(std::vector<double>(threads, 1.0 / threads));
@@ -527,6 +583,15 @@ int main(int argc, char** argv) {
         if (settings.wallVelocity > 0.0) {
             copy.walls()[2].setConstantVelocity(Vec3(settings.wallVelocity, 0, 0), copy.time());
         }
+        return prepared;
+    };
+    for (const Variant& variant : variants) {
+        Run run;
+        run.variant = variant;
+        run.bed = prepareBed(variant);
+        if (variant.separate) {
+            run.twin = prepareBed(variant);
+        }
         const AxisAlignedBox box{Vec3(0, 0, 0), Vec3(settings.width, settings.width, 0.1)};
         if (variant.vtkEvery > 0) {
             const std::filesystem::path folder = std::filesystem::path(settings.scratch) / variant.name;
@@ -553,7 +618,21 @@ int main(int argc, char** argv) {
             // (InteractionHandler::restThreads), and this one is woken before its timing.
             sim.interactions().wakeThreads();
             const auto start = std::chrono::steady_clock::now();
-            if (run.variant.quiet) {
+            if (run.variant.separate) {
+                // Both copies at once, each stepped by a thread of its own on a core of its own.
+                const std::vector<int> cores = firstTwoCores();
+                std::vector<std::thread> steppers;
+                for (std::size_t copy = 0; copy < 2; ++copy) {
+                    PaperBed& copyBed = copy == 0 ? sim : *run.twin;
+                    steppers.emplace_back([&copyBed, &run, &settings, core = cores[copy]]() {
+                        pinThisThreadTo(core);
+                        stepWithoutOutput(copyBed, settings.steps, run.variant.quiet);
+                    });
+                }
+                for (std::thread& stepper : steppers) {
+                    stepper.join();
+                }
+            } else if (run.variant.quiet) {
                 sim.quietTimeSteps(settings.steps); // a variant of its own: no output between the steps
             } else {
                 for (std::size_t s = 0; s < settings.steps; ++s) {
@@ -571,7 +650,9 @@ int main(int argc, char** argv) {
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             sim.interactions().restThreads();
-            run.rates.push_back(static_cast<double>(settings.steps * sim.particles().size()) / seconds);
+            const std::size_t copies = run.twin ? 2 : 1;
+            run.rates.push_back(static_cast<double>(copies * settings.steps * sim.particles().size()) /
+                                seconds);
             run.rebuilds += sim.interactions().rebuildCount() - rebuildsBefore;
             std::printf("repeat %zu %s: %.4g particle-timesteps/s\n", r + 1, run.variant.name.c_str(),
                         run.rates.back());

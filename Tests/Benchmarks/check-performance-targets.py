@@ -14,10 +14,11 @@ Default (about 5 minutes on the 2-core machine): one thread (core 0), two thread
 the moving wall against the settled bed (core 0), and the thread-independence tests. Before the
 first round and after the last, host-gaps-benchmark measures for 2 s how much of the cores the
 machine takes away (a line below the table, no target: the two-thread figures depend on it). Each
-round also runs two one-thread benchmarks at once, one pinned to each core, and reports (below the
-table, no target) what they give together against one alone, and what two threads give against
-them: what two cores give with no split and no synchronisation, for telling a sitting whose
-cores slow each other down from a kernel that waits.
+round's two-thread comparison also times two copies of the bed at once, each on one thread pinned
+to a core of its own (settled-bed-benchmark's `separate` variant, repeat by repeat in turn with the
+others), and reports below the table (no target) what they give against one thread, and what two
+threads give against them: what two cores give with no split and no synchronisation, for telling
+a sitting whose cores slow each other down from a kernel that waits.
 --lammps adds the LAMMPS comparison (Tests/Benchmarks/lammps; installs Debian's lammps if missing;
 about 3 minutes); --scaling adds the scaling benchmark from 1e3 to 1e6 grains on one and two
 threads (flat cost and memory; about 3 minutes, 1.2 GB). Exit code 1 if a target is missed in
@@ -63,20 +64,6 @@ class Sitting:
             sys.exit(f"error: {' '.join(command)} failed (exit code {result.returncode}); see {self.log.name}")
         return result.stdout
 
-    def run_at_once(self, command, cores):
-        """Runs one copy of command per core, pinned, all at the same time; their outputs in order."""
-        stamp = datetime.datetime.now().strftime("%H:%M:%S")
-        pinned = [(["taskset", "-c", str(core)] if shutil.which("taskset") else []) + command for core in cores]
-        processes = [subprocess.Popen(c, cwd=self.work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-                     for c in pinned]
-        outputs = [p.communicate()[0] for p in processes]
-        for c, p, output in zip(pinned, processes, outputs):
-            self.log.write(f"### {stamp} (at once) {' '.join(c)}\n{output}")
-            if p.returncode != 0:
-                sys.exit(f"error: {' '.join(c)} failed (exit code {p.returncode}); see {self.log.name}")
-        self.log.flush()
-        return outputs
-
 
 class Figure:
     """A figure per round with no bound: reported below the targets, for reading them."""
@@ -93,6 +80,14 @@ class Figure:
 def variant_medians(output):
     """The median of each --compare variant of a settled-bed-benchmark run."""
     return {m.group(1): float(m.group(2)) for m in re.finditer(r"^(\S+): median (\S+) \(", output, re.M)}
+
+
+def variant_repeats(output):
+    """Each --compare variant's rates, repeat by repeat (the repeats of one round run in turn)."""
+    rates = {}
+    for m in re.finditer(r"^repeat \d+ (\S+): (\S+) particle-timesteps/s", output, re.M):
+        rates.setdefault(m.group(1), []).append(float(m.group(2)))
+    return rates
 
 
 def scaling_figures(output):
@@ -178,13 +173,14 @@ def main():
     lammps = Target("JanssenDPM / LAMMPS, one core", 2.0)
     flat = {t: Target(f"flat cost, {t} thread{'s' if t > 1 else ''}: largest / smallest", 1.3, at_least=False)
             for t in (1, 2)}
-    # What two cores give with no split and no synchronisation: two one-thread runs at once, one per
-    # core, against one alone. The two-thread ratio cannot beat it by much (each run has all of its
-    # core's caches), so it tells a sitting whose cores slow each other down from a kernel that waits.
-    ceiling = Figure("two one-thread runs at once, one per core, / one alone (single steps)")
-    ceiling_quiet = Figure("two one-thread runs at once, one per core, / one alone (quiet steps)")
-    share_of_ceiling = Figure("two threads / two one-thread runs at once (single steps)")
-    share_of_ceiling_quiet = Figure("two threads / two one-thread runs at once (quiet steps)")
+    # What two cores give with no split and no synchronisation: two copies of the bed at once, one
+    # thread and one core each, against one thread. Two threads cannot beat it by much (each copy
+    # has all of its core's caches), so it tells a sitting whose cores slow each other down from a
+    # kernel that waits.
+    ceiling = Figure("two copies at once, one thread and core each, / one thread (single steps)")
+    ceiling_quiet = Figure("two copies at once, one thread and core each, / one thread (quiet steps)")
+    share_of_ceiling = Figure("two threads / two copies at once (single steps; median of the rounds' ratios)")
+    share_of_ceiling_quiet = Figure("two threads / two copies at once (quiet steps; median of the rounds' ratios)")
     memory = {t: Target(f"memory, {t} thread{'s' if t > 1 else ''}, largest over the sizes (peak RSS or heap growth)",
                         1024, at_least=False,
                         unit=" B/particle") for t in (1, 2)}
@@ -201,19 +197,17 @@ def main():
         one_thread.values.append(medians["threads1"])
         one_thread_quiet.values.append(medians["threads1+quiet"])
 
-        medians = variant_medians(sitting.run(
-            [SETTLED, "--compare", "threads1,threads2,threads1+quiet,threads2+quiet", "--steps", "3000",
-             "--repeats", "8"]))
+        output = sitting.run(
+            [SETTLED, "--compare", "threads1,threads2,threads1+quiet,threads2+quiet,separate,separate+quiet",
+             "--steps", "3000", "--repeats", "8"])
+        medians, repeats = variant_medians(output), variant_repeats(output)
         two_threads.values.append(medians["threads2"] / medians["threads1"])
         two_threads_quiet.values.append(medians["threads2+quiet"] / medians["threads1+quiet"])
-
-        at_once = [variant_medians(output) for output in sitting.run_at_once(
-            [SETTLED, "--compare", "threads1,threads1+quiet", "--steps", "3000", "--repeats", "6"], cores=(0, 1))]
-        for variant, ratio, share in (("threads1", ceiling, share_of_ceiling),
-                                      ("threads1+quiet", ceiling_quiet, share_of_ceiling_quiet)):
-            together = sum(m[variant] for m in at_once)
-            ratio.values.append(together / medians[variant])
-            share.values.append(medians[variant.replace("threads1", "threads2")] / together)
+        for stepping, ratio, share in (("", ceiling, share_of_ceiling),
+                                       ("+quiet", ceiling_quiet, share_of_ceiling_quiet)):
+            ratio.values.append(medians["separate" + stepping] / medians["threads1" + stepping])
+            share.values.append(statistics.median(
+                two / apart for two, apart in zip(repeats["threads2" + stepping], repeats["separate" + stepping])))
 
         settled = last_rate(sitting.run([SETTLED, "--steps", "3000", "--repeats", "4"], pin_core=0))
         moving = last_rate(sitting.run([SETTLED, "--steps", "3000", "--repeats", "4", "--wall-velocity", "0.1"],
@@ -232,7 +226,7 @@ def main():
             print(f"scaling, {threads} thread(s)", flush=True)
             # Five interleaved rounds, not three: the flatness takes the median over the rounds of
             # each size's cost against its round's median, and of three rounds two noisy ones
-            # decided it (Performance.md, tenth session, run 7).
+            # decided it (PerformanceLog.md, tenth session, run 7).
             output = sitting.run([SCALING, "--copies", SCALING_SIZES, "--steps", "100", "--repeats", "5",
                                   "--sort-interval", "100000", "--interleave", "--threads", str(threads)],
                                  pin_core=0 if threads == 1 else None)
