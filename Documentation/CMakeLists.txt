@@ -49,6 +49,7 @@ if(JANSSEN_BUILD_TESTS)
 
     add_test(NAME readme-commands
              COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/Tools/check-readme-commands.py
-                     --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR})
+                     --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/README.md
+                     ${PROJECT_SOURCE_DIR}/Documentation/UserGuide.md ${PROJECT_SOURCE_DIR}/Documentation/Performance.md)
     set_tests_properties(readme-commands PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" TIMEOUT 120)
 endif()

@@ -31,7 +31,7 @@ void declareStandardKeys(ConfigSchema& schema) {
     schema.addInteger("parallel.sort_interval", 1000, "steps",
                       "renumber the particles by linked cell every this many steps (0 = never; LAMMPS's "
                       "default is also 1000), for memory locality: 5-10 % faster on one thread, needed for "
-                      "more than one to pay (Documentation/Performance.md); particles keep their ids; "
+                      "more than one to pay (Documentation/PerformanceLog.md); particles keep their ids; "
                       "changes the trajectory's bits (the order of force sums), not the physics",
                       Range::nonNegative());
     schema.addDouble(
@@ -39,7 +39,7 @@ void declareStandardKeys(ConfigSchema& schema) {
         "Verlet skin as a fraction of the largest particle diameter: the lists hold pairs "
         "closer than r_i + r_j + skin and are rebuilt once a particle has moved half of it; "
         "thinner = shorter lists, more rebuilds; 0.05-0.1 were the fastest, 0.02 and 0.2 up to 7 % slower "
-        "(Documentation/Performance.md, \"The Verlet skin\"); the trajectory is the same bit "
+        "(Documentation/PerformanceLog.md, \"The Verlet skin\"); the trajectory is the same bit "
         "for bit for any skin",
         Range::leftOpen(0.0, 1.0));
 }

@@ -13,7 +13,7 @@
 // scalar kernel's operations, so the results keep their bits.
 //
 // The speed depends on GCC vectorising the two loops below (with two lanes instead of eight, the
-// settled bed ran at half the speed; Documentation/Performance.md). Small changes can stop it: folding the
+// settled bed ran at half the speed; Documentation/PerformanceLog.md). Small changes can stop it: folding the
 // shared frictional part of the pair and wall loops into one helper returning a struct did. After a change,
 // check that every variant still says "loop vectorized", with the release flags (-std=c++20 -O3 -fopenmp
 // -fno-math-errno -ffp-contract=off, the Kernel and Eigen include folders) and -fopt-info-vec-optimized.

@@ -75,7 +75,7 @@ struct ContactLawLanes {
 /// evaluates every contact as if it sticks, and the contacts whose sticking force exceeds the
 /// Coulomb limit are corrected afterwards, one by one. In a bed at rest few slide (0.2 % of the
 /// paper's bed's pair contacts), and the vector pass saves the cut's square root and four
-/// divisions for all the others (Performance.md, "Sliding contacts in a pass of their own").
+/// divisions for all the others (PerformanceLog.md, "Sliding contacts in a pass of their own").
 struct CoulombLanes {
     static constexpr std::size_t capacity = ContactLawLanes::capacity; ///< contacts per block
     alignas(64) double stickingX[capacity];   ///< the tangential force if the contact sticks, x

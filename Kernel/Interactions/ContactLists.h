@@ -27,7 +27,7 @@ struct PairList {
     CacheLineArray<Vec3> spring;
     /// Each entry's reduced mass, 1 / (1/m_i + 1/m_j), as the scalar kernel computes it: worked out
     /// once per build, it spares the vector kernel a division per contact and step, one on its
-    /// longest chain (mass, k_n, F_n, the Coulomb limit; Performance.md, fifth session).
+    /// longest chain (mass, k_n, F_n, the Coulomb limit; PerformanceLog.md, fifth session).
     CacheLineArray<double> reducedMass;
     /// The largest j - i of any entry: rows further than this below an index have no partner at
     /// or beyond it (the parallel loop's crossing-pair scan starts there).

@@ -6,7 +6,7 @@
 /// positions at the build (24 bytes per particle and step, from main memory in a wide bed). Once
 /// it would make them stale, the caller measures the displacements exactly and decides on those,
 /// so the lists are rebuilt at exactly the steps the exact measurement alone would choose
-/// (Performance.md, sixth session).
+/// (PerformanceLog.md, sixth session).
 
 #include <cmath>
 #include <limits>

@@ -459,12 +459,12 @@ void InteractionHandler::setForceChunk(std::uint32_t particles) {
 // done its forces are final, since a row adds only to its own particle and to higher-numbered
 // partners. Gravity is set just ahead of the rows, up to the list's longest reach beyond the
 // chunk. A wide bed no longer streams its particles from memory once for the pairs, once per wall
-// and once for the kick (Performance.md, "One pass over a wide bed"). In quiet steps the kick is
+// and once for the kick (PerformanceLog.md, "One pass over a wide bed"). In quiet steps the kick is
 // kickAndMoveAhead, which also does the next step's first half kick and drift and sets its m g,
 // chunk by chunk: no later row reads the chunk's particles, the skin check needs all of them
-// only before the next step's forces (Performance.md, "The next step's drift in this step's
+// only before the next step's forces (PerformanceLog.md, "The next step's drift in this step's
 // loop"), and the chunk's forces are used up by then; the next loop sets no m g ahead of its
-// rows (Performance.md, sixth session).
+// rows (PerformanceLog.md, sixth session).
 template <bool Friction>
 void InteractionHandler::computeForcesInChunks(ParticleHandler& particles, WallHandler& walls,
                                                const SpeciesHandler& species, const Vec3& gravity,
@@ -559,7 +559,7 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
 // the touching pairs only, and adds the forces contact by contact in list order, as before. It
 // does more work per pair than the row loop above, which wins where the predictor guesses right
 // (the paper's bed, a sliding column); PairLoopChooser times the two and runs the faster
-// (Performance.md, "Branches the predictor cannot learn").
+// (PerformanceLog.md, "Branches the predictor cannot learn").
 template <bool Friction>
 void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
                                                      const SpeciesHandler& species, double timeStep,

@@ -62,7 +62,7 @@ public:
     /// The skin fraction the lists use unless told otherwise.
     static constexpr double defaultSkinFraction = 0.1;
     /// Particles per chunk of the force loops (rows, wall contacts and kick of a chunk
-    /// in turn; Performance.md, "One pass over a wide bed"): 2048 was as fast as 512 on the wide
+    /// in turn; PerformanceLog.md, "One pass over a wide bed"): 2048 was as fast as 512 on the wide
     /// beds and 1.5-2.5 % faster on the paper's, whose data fit the cache whole.
     static constexpr std::uint32_t defaultForceChunk = 2048;
     /// Sets the chunk of the force loops: a positive multiple of wallSumBlock, else
@@ -245,7 +245,7 @@ public:
     /// if the fastest particle's speed grows sixteenfold within one step and one particle's net
     /// force besides equals an overlap of 0.4 diameters, near the blow-up limit (Architecture.md).
     /// A sixteenth (until the twelfth session) kept a creeping wide bed's last hundred or so steps
-    /// before each rebuild single: a paired share of 0.80 where this gives 0.91 (Performance.md).
+    /// before each rebuild single: a paired share of 0.80 where this gives 0.91 (PerformanceLog.md).
     static constexpr double defaultPairedSkinFraction = 1.0 / 64.0;
 
     /// The statistics of the current contacts (zero while the lists are stale).
@@ -477,10 +477,10 @@ private:
 
     // Each thread's scratch blocks of the force loops (ContactBlocks.h), on the heap (about 40 KiB),
     // so that the handler stays copyable. The padding keeps one thread's blocks off the cache lines
-    // of the next one's, including lines the hardware prefetches in pairs (Performance.md, "Two
+    // of the next one's, including lines the hardware prefetches in pairs (PerformanceLog.md, "Two
     // threads", for what was measured). Each starts a page: where the blocks fell within their
     // pages, which any other allocation's size could move, changed the single-step figure by
-    // 3-5 % (Performance.md, sixth session).
+    // 3-5 % (PerformanceLog.md, sixth session).
     struct alignas(4096) ForceScratch {
         PairContactBlock pairs;
         WallContactBlock walls;

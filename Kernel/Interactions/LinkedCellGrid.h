@@ -59,7 +59,7 @@ public:
     /// Particles ordered by cell (the permutation a locality sort would apply). The cells are
     /// numbered with the axis of most cells slowest, then the other two in the order z, y, x (a
     /// tall column: z, y, x; a bed long in x: x, z, y), so that neighbouring cells lie at most
-    /// about one cross-section of the grid apart (Performance.md, "The long axis slowest").
+    /// about one cross-section of the grid apart (PerformanceLog.md, "The long axis slowest").
     const std::vector<std::uint32_t>& particlesByCell() const { return cellParticles_; }
 
 private:

@@ -8,14 +8,14 @@
 /// the repeated sequence of some 2e4 outcomes) and wherever most list pairs are open (a sliding
 /// column); a wide bed at rest defeats it, since half its tests come out either way. The
 /// branch-free loop stages every list pair instead, which costs a few per cent more work and no
-/// mispredictions (Performance.md, "Branches the predictor cannot learn").
+/// mispredictions (PerformanceLog.md, "Branches the predictor cannot learn").
 ///
 /// In automatic mode each cycle of `cycle` force computations starts with a trial: blocks of
 /// `trialSteps` computations with each loop in turn, rows, branch-free, rows, branch-free, of
 /// which the second half of each block is timed; the loop with the smaller fastest time runs for
 /// the rest of the cycle. Two blocks per loop, because one slow stretch of the machine (a core
 /// taken away for a tenth of a second) that covers a whole block once made the wrong loop win and
-/// run twice as slowly for the cycle (a 3e5-grain bed on two threads, Performance.md, eleventh
+/// run twice as slowly for the cycle (a 3e5-grain bed on two threads, PerformanceLog.md, eleventh
 /// session); it cannot cover both blocks of a loop without covering the other loop's between them.
 /// The first half of each block is the predictor's
 /// warm-up: on the paper's bed the row loop needs about six steps to learn the sequence again

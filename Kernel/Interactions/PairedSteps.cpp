@@ -8,7 +8,7 @@
 // c - lag, lag chunks covering the reach: their partners lie in finished chunks, and no later row
 // of the first step reads them, since its partners lie above it. The second step trails the first
 // by those few chunks and finds their data still in the cache, so a wide bed streams its data
-// from main memory once per two steps (Performance.md, seventh session).
+// from main memory once per two steps (PerformanceLog.md, seventh session).
 //
 // Every force is the same sum in the same order as in single steps, and every spring advances in
 // the same order, so the bits are the same, provided the second step uses the lists single steps

@@ -30,7 +30,7 @@
 //     sums stay in its own core's cache, and only one value per wall and range crosses to the
 //     next core. (Member 0 summing every range's blocks itself, as before, took the others'
 //     block-sum lines from their cores each step, which made their wall loops 20 % slower:
-//     Performance.md, ninth session.)
+//     PerformanceLog.md, ninth session.)
 // During quiet steps (moveAndComputeForcesForSteps) one job takes the steps of a balancer window:
 // there the walls' and the clock's work fall to member 0 between two steps, after the others'
 // "forces done" signals, while the others already go on with the next step; everyone meets at

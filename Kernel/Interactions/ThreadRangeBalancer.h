@@ -4,11 +4,11 @@
 /// proportion to how fast each thread has worked. Equal ranges would make every step wait for the
 /// slowest thread, and on a shared machine the cores are not equally fast (on the 2-core test
 /// machine one core ran the benchmark at 1.4e7 particle-timesteps per second, the other at 2.1e7;
-/// Documentation/Performance.md). Each thread reports the seconds its range took; every `window`
+/// Documentation/PerformanceLog.md). Each thread reports the seconds its range took; every `window`
 /// steps the shares move towards the threads' speeds, each the median over the window's steps: a
 /// step that something else slowed (the host taking a core away for a millisecond, a worker
 /// woken late) says nothing about the split, and in a sum of the window's times it would move
-/// the shares as far as a thread twice as slow (Performance.md, ninth session).
+/// the shares as far as a thread twice as slow (PerformanceLog.md, ninth session).
 ///
 /// The split changes no result: the parallel loops give the serial loops' forces bit for bit for
 /// any ranges whose starts are multiples of `alignment` (ParallelForces.cpp, WallBlockSums.h), so

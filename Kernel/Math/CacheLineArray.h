@@ -3,7 +3,7 @@
 /// A std::vector whose storage starts on a cache line (64 bytes). The hot loops stream the particle
 /// arrays and the pair list; with the heap's 16-byte alignment, where a small array (a bed of a few
 /// thousand grains) starts within its line depends on every allocation made before it, and a
-/// shift by 32 bytes made single steps 5-8 % slower (Performance.md, seventh session). Starting
+/// shift by 32 bytes made single steps 5-8 % slower (PerformanceLog.md, seventh session). Starting
 /// each array on a line fixes the pattern of the 24-byte elements across lines whatever came
 /// before. The arithmetic is the same, and so are the bits.
 

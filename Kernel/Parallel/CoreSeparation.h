@@ -5,7 +5,7 @@
 /// then leaves both threads on one core until its load balancer parts them, milliseconds later.
 /// Every wait of the team then lasts until the spinning thread yields the core (PassSignal), so
 /// each step costs several times what it does on two cores: on the 2-core test machine this was
-/// the small beds' collapse in interleaved benchmark runs (Documentation/Performance.md, tenth
+/// the small beds' collapse in interleaved benchmark runs (Documentation/PerformanceLog.md, tenth
 /// session). A worker that finds itself on member 0's core at the start of a job restricts itself
 /// to the other allowed cores, which moves it at once; on Linux only, and only where the team has
 /// a core per member.

@@ -5,7 +5,7 @@
 /// region per time step: on the 2-core test machine (a virtual machine) libgomp's region start,
 /// barrier and region end each cost the last thread to arrive about 2 us, a futex wake-up system
 /// call that it makes whether or not anyone sleeps, while a member here only writes a flag the
-/// others spin on (0.3 us; Documentation/Performance.md, "Thread team").
+/// others spin on (0.3 us; Documentation/PerformanceLog.md, "Thread team").
 ///
 /// The members wait on PassSignals: they spin, as a step's waits are microseconds, and sleep once
 /// a wait is longer (a worker between runs: output, driver code, the end of the program; or a

@@ -4,7 +4,7 @@
 /// walks N random numbers and branches on each being below one half (a coin toss per branch),
 /// the same N numbers over and over; it prints the time per branch against N. While the
 /// predictor holds the whole sequence a branch costs a fraction of a nanosecond; beyond, half of
-/// them are mispredicted. Performance.md, "Branches the predictor cannot learn", for what it
+/// them are mispredicted. PerformanceLog.md, "Branches the predictor cannot learn", for what it
 /// explains.
 ///
 ///     branch-predictor-benchmark [--lengths 1000,3000,10000,...] [--branches 300000000]

@@ -6,7 +6,7 @@
 /// share of the time lost in gaps, their number by length and the longest, and the share lost on *either*
 /// core (the union of the gaps), which is what a two-thread run loses when its threads wait for
 /// each other every step, against a one-thread run's share of one core. The two-thread targets of
-/// the Performance issue depend on this more than the one-thread ones (Documentation/Performance.md,
+/// the Performance issue depend on this more than the one-thread ones (Documentation/PerformanceLog.md,
 /// tenth session), so `check-performance-targets.py` prints it with each sitting. A core slowed
 /// without a gap (a neighbour on the same physical core) shows in the speed of its readings: the
 /// slowest tenth of its 10 ms windows against their median.

@@ -7,7 +7,7 @@
 /// field, as the Kernel stores its particles; G = K: one array of whole particles). One pass
 /// reads every field of every particle and adds to every third field, as a kick adds to a
 /// velocity; the benchmark prints the time per particle and per field, and the bandwidth, against
-/// K, G and N. Performance.md, "Huge pages, prefetching and the memory floor", for what it shows.
+/// K, G and N. PerformanceLog.md, "Huge pages, prefetching and the memory floor", for what it shows.
 ///
 ///     memory-streams-benchmark [--fields 1,4,8,16,24] [--groupings 1,4] [--particles 1000,1005828]
 ///                              [--offsets 832]
