@@ -11,8 +11,17 @@ namespace janssen {
 void ThreadRangeBalancer::reset(unsigned teams) {
     shares_.assign(teams, 1.0 / teams);
     samples_.assign(teams, WindowSamples{});
+    resizeSamples();
     speed_.assign(teams, 0.0);
     steps_ = 0;
+}
+
+void ThreadRangeBalancer::resizeSamples() {
+    constexpr std::size_t lineOfDoubles = 64 / sizeof(double);
+    for (WindowSamples& samples : samples_) {
+        samples.speed.assign(window_ + lineOfDoubles, 0.0);
+        samples.count = 0;
+    }
 }
 
 void ThreadRangeBalancer::setWindow(unsigned steps) {
@@ -22,9 +31,7 @@ void ThreadRangeBalancer::setWindow(unsigned steps) {
     }
     window_ = steps;
     steps_ = 0;
-    for (WindowSamples& samples : samples_) {
-        samples.count = 0;
-    }
+    resizeSamples();
 }
 
 const std::vector<std::int64_t>& ThreadRangeBalancer::ranges(std::size_t particleCount, unsigned teams) {

@@ -17,7 +17,6 @@
 #include "Interactions/WallBlockSums.h"
 
 #include <algorithm>
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -83,13 +82,16 @@ public:
 
 private:
     void reset(unsigned teams);
+    /// Sizes every thread's samples for the window, and starts them again.
+    void resizeSamples();
 
     std::vector<double> shares_;
     std::vector<std::int64_t> start_;
     /// One thread's speeds (particles per second) in the steps of this window, on cache lines of
-    /// their own (each thread records its own in every step).
+    /// their own (each thread records its own in every step): `speed` holds a window and one
+    /// cache line more, so that no two threads' samples share a line.
     struct alignas(64) WindowSamples {
-        std::array<double, maxWindow> speed{};
+        std::vector<double> speed;
         unsigned count = 0;
         double otherSeconds = 0.0; ///< recordOtherWork's, not yet in a sample
     };
