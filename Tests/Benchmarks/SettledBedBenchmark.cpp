@@ -51,6 +51,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -620,17 +621,29 @@ int main(int argc, char** argv) {
             const auto start = std::chrono::steady_clock::now();
             if (run.variant.separate) {
                 // Both copies at once, each stepped by a thread of its own on a core of its own.
+                // A copy's failure (a blow-up) is rethrown here, after both threads have ended.
                 const std::vector<int> cores = firstTwoCores();
                 std::vector<std::thread> steppers;
+                std::vector<std::exception_ptr> failures(2);
                 for (std::size_t copy = 0; copy < 2; ++copy) {
                     PaperBed& copyBed = copy == 0 ? sim : *run.twin;
-                    steppers.emplace_back([&copyBed, &run, &settings, core = cores[copy]]() {
-                        pinThisThreadTo(core);
-                        stepWithoutOutput(copyBed, settings.steps, run.variant.quiet);
-                    });
+                    steppers.emplace_back(
+                        [&copyBed, &run, &settings, &failure = failures[copy], core = cores[copy]]() {
+                            try {
+                                pinThisThreadTo(core);
+                                stepWithoutOutput(copyBed, settings.steps, run.variant.quiet);
+                            } catch (...) {
+                                failure = std::current_exception();
+                            }
+                        });
                 }
                 for (std::thread& stepper : steppers) {
                     stepper.join();
+                }
+                for (const std::exception_ptr& failure : failures) {
+                    if (failure) {
+                        std::rethrow_exception(failure);
+                    }
                 }
             } else if (run.variant.quiet) {
                 sim.quietTimeSteps(settings.steps); // a variant of its own: no output between the steps
