@@ -2,6 +2,9 @@
 
 #include "IO/InputError.h"
 
+// Boost 1.74's JSON parser still includes the old <boost/bind.hpp>, which prints a deprecation
+// message at every build unless told that the global placeholders (used nowhere here) may stay.
+#define BOOST_BIND_GLOBAL_PLACEHOLDERS
 #include <boost/property_tree/ini_parser.hpp>
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
