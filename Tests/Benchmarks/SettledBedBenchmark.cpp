@@ -485,6 +485,7 @@ int main(int argc, char** argv) {
         bed.particles().size(), bed.timeStepSize(), bed.particles().kineticEnergy(), stats.particleContacts,
         stats.wallContacts, stats.maxRelativeOverlap, -bed.walls()[0].force().z() / weight, settings.threads);
     std::vector<Variant> variants;
+    const std::vector<int> separateCores = firstTwoCores(); // where a `separate` variant's copies run
     try {
         std::stringstream list(settings.compare);
         for (std::string name; std::getline(list, name, ',');) {
@@ -499,7 +500,7 @@ int main(int argc, char** argv) {
                                             "': separate runs one thread per copy, with no output "
                                             "(no threads<N>, share<F>, vtk<N> or cg<N>)");
             }
-            if (variant.separate && firstTwoCores().size() < 2) {
+            if (variant.separate && separateCores.size() < 2) {
                 throw std::invalid_argument("variant '" + name + "': separate needs two cores");
             }
         }
@@ -622,13 +623,12 @@ int main(int argc, char** argv) {
             if (run.variant.separate) {
                 // Both copies at once, each stepped by a thread of its own on a core of its own.
                 // A copy's failure (a blow-up) is rethrown here, after both threads have ended.
-                const std::vector<int> cores = firstTwoCores();
                 std::vector<std::thread> steppers;
                 std::vector<std::exception_ptr> failures(2);
                 for (std::size_t copy = 0; copy < 2; ++copy) {
                     PaperBed& copyBed = copy == 0 ? sim : *run.twin;
                     steppers.emplace_back(
-                        [&copyBed, &run, &settings, &failure = failures[copy], core = cores[copy]]() {
+                        [&copyBed, &run, &settings, &failure = failures[copy], core = separateCores[copy]]() {
                             try {
                                 pinThisThreadTo(core);
                                 stepWithoutOutput(copyBed, settings.steps, run.variant.quiet);
@@ -646,7 +646,8 @@ int main(int argc, char** argv) {
                     }
                 }
             } else if (run.variant.quiet) {
-                sim.quietTimeSteps(settings.steps); // a variant of its own: no output between the steps
+                stepWithoutOutput(sim, settings.steps,
+                                  true); // a variant of its own: no output between the steps
             } else {
                 for (std::size_t s = 0; s < settings.steps; ++s) {
                     sim.timeStep();
