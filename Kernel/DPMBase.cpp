@@ -218,17 +218,27 @@ void DPMBase::timeStep() {
     actionsAfterTimeStep();
 }
 
-void DPMBase::quietTimeSteps(std::uint64_t count) {
+void DPMBase::quietTimeSteps(std::uint64_t count, const std::function<void()>& afterEachStep) {
     if (!initialized_) {
         initialize();
     }
     flushSubnormalsToZero();
-    InteractionHandler::StepBoundary boundary{[this] { finishStep(); }, [this] { return startStep(); },
+    InteractionHandler::StepBoundary boundary{[this, &afterEachStep] {
+                                                  finishStep();
+                                                  if (afterEachStep) {
+                                                      afterEachStep();
+                                                  }
+                                              },
+                                              [this] { return startStep(); },
                                               [this] { return nextStepStill(); }};
-    // Only a wall moved by its force reads it between two steps (in its kick).
-    boundary.readsWallForces = false;
+    // Only a wall moved by its force reads it between two steps (in its kick), and afterEachStep.
+    boundary.readsWallForces = static_cast<bool>(afterEachStep);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         boundary.readsWallForces = boundary.readsWallForces || walls_[w].movedByItsForce();
+    }
+    if (afterEachStep) {
+        // A pair's two steps end together, so the first's end would see the second's wall forces.
+        boundary.nextStepStill = nullptr;
     }
     while (count > 0) {
         // A stretch ends at a stability check, which reads whole-step velocities and overlaps.
@@ -242,6 +252,9 @@ void DPMBase::quietTimeSteps(std::uint64_t count) {
         finishStep();
         count -= steps;
         checkStabilityIfDue();
+        if (afterEachStep) {
+            afterEachStep();
+        }
     }
 }
 
@@ -360,8 +373,19 @@ int DPMBase::runTimeLoop(RunObserver* observer) {
         if (observer) {
             observer->started(*this);
         }
+        const std::function<void()> observeBetweenSteps = [this, observer] {
+            observer->steppedBetweenSteps(*this);
+        };
         // Stop within half a step of timeMax, so round-off in the sum of steps does not add a step.
         while (time_ < timeMax_ - 0.5 * timeStep_ && continueSolve()) {
+            if (const std::uint64_t quiet = quietStretchLength(outputEvery, observer); quiet > 0) {
+                quietTimeSteps(quiet, observer ? observeBetweenSteps : std::function<void()>());
+                stepsInQuietStretches_ += quiet;
+                if (observer && observer->stopRequested()) {
+                    break;
+                }
+                continue;
+            }
             timeStep();
             if (outputEvery > 0 && step_ % outputEvery == 0) {
                 writeOutput();
@@ -387,6 +411,30 @@ int DPMBase::runTimeLoop(RunObserver* observer) {
         }
         return 3;
     }
+}
+
+std::uint64_t DPMBase::quietStretchLength(std::uint64_t outputEvery, const RunObserver* observer) {
+    if (!quietStretches_) {
+        return 0;
+    }
+    // Short enough that the progress line and a stop signal are seen several times a second.
+    constexpr std::uint64_t longestStretch = 1000;
+    std::uint64_t steps = std::min(longestStretch, stepsWithoutActions());
+    steps = std::min(steps, stepsBeforeMultipleOf(outputEvery));
+    if (observer) {
+        steps = std::min(steps, observer->stepsNeedingOnlyWalls(*this));
+    }
+    // The loop's end is a comparison of times, which round-off may move by a step: the last
+    // steps before it are single.
+    const double stepsLeft = (timeMax_ - 0.5 * timeStep_ - time_) / timeStep_;
+    const double certainlyLeft = std::floor(stepsLeft) - 1.0;
+    if (!(certainlyLeft >= 1.0)) {
+        return 0;
+    }
+    if (certainlyLeft < static_cast<double>(steps)) {
+        steps = static_cast<std::uint64_t>(certainlyLeft);
+    }
+    return steps;
 }
 
 std::string DPMBase::stateDumpPath() const {

@@ -37,6 +37,8 @@
 #include "Walls/WallHandler.h"
 
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -104,8 +106,11 @@ public:
     /// walls' forces are those of the last step when it returns; between its steps (for the walls'
     /// own kicks) they are sure to be up to date only if a wall is moved by its force
     /// (BaseWall::movedByItsForce; several threads then add them up after every step). Stretches
-    /// end at the stability checks. Throws NumericalInstability.
-    void quietTimeSteps(std::uint64_t count);
+    /// end at the stability checks. `afterEachStep`, if given, is called at the end of every step,
+    /// where a single step's actionsAfterTimeStep would run: it may read the walls (whose forces
+    /// are then set after every step, and steps do not pair), the clock and the driver's scalars,
+    /// not the particles, which are half a step ahead. Throws NumericalInstability.
+    void quietTimeSteps(std::uint64_t count, const std::function<void()>& afterEachStep = {});
 
     // ---- Hooks for drivers ----
     /// Creates the scene: species, walls and particles (and CSV columns, domain). Called once, by
@@ -120,6 +125,11 @@ public:
     virtual void writeOutput() {}
     /// Return false to end the run early (e.g. once a bed has settled).
     virtual bool continueSolve() const { return true; }
+    /// How many of the steps after the current one would run actionsBeforeTimeStep and
+    /// actionsAfterTimeStep without doing anything, and leave continueSolve() as it is: the time
+    /// loop may take them as one quiet stretch (quietTimeSteps), the same bits as single steps.
+    /// The default, 0, runs the hooks every step. Called before every step or stretch.
+    virtual std::uint64_t stepsWithoutActions() { return 0; }
     /// Called once after the last step (also when a signal stopped the run), e.g. for a summary.
     virtual void actionsAfterSolve() {}
     /// Writes the state after a blow-up; returns the file it wrote. The default writes a CSV of the
@@ -156,6 +166,14 @@ public:
     void setSortInterval(std::uint64_t steps) { sortInterval_ = steps; }
     /// Steps between blow-up checks of the overlaps (the NaN check runs every step).
     void setStabilityCheckInterval(std::uint64_t steps) { stabilityCheckInterval_ = steps; }
+    /// Lets solve() take the steps in which no hook or output has work (stepsWithoutActions,
+    /// RunObserver::stepsNeedingOnlyWalls) as quiet stretches (on, the default): the same
+    /// trajectory and output bit for bit, and faster. Off: one timeStep() at a time.
+    void setQuietStretches(bool on) { quietStretches_ = on; }
+    /// See setQuietStretches().
+    bool quietStretches() const { return quietStretches_; }
+    /// How many of solve()'s steps so far it took in quiet stretches.
+    std::uint64_t stepsInQuietStretches() const { return stepsInQuietStretches_; }
     /// Overlap / diameter above which the run is declared blown up (default 0.5).
     void setMaxRelativeOverlap(double limit) { maxRelativeOverlap_ = limit; }
     /// Overlap / diameter above which a warning is printed once (default 0.1).
@@ -166,6 +184,12 @@ public:
     double time() const { return time_; }
     /// The number of steps taken.
     std::uint64_t step() const { return step_; }
+    /// The steps after the current one before the next whose number is a multiple of `every`
+    /// (the largest count for every = 0): the steps in which an action due every `every` steps
+    /// does nothing.
+    std::uint64_t stepsBeforeMultipleOf(std::uint64_t every) const {
+        return every > 0 ? every - step_ % every - 1 : std::numeric_limits<std::uint64_t>::max();
+    }
     /// The time step chosen by initialize() [s] (zero before).
     double timeStepSize() const { return timeStep_; }
     /// Smallest contact time over the species pairs that the scene's particles and walls use.
@@ -221,6 +245,8 @@ protected:
 private:
     /// The time loop of both solve()s; `observer` (may be null) sees every step.
     int runTimeLoop(RunObserver* observer);
+    /// How many steps the time loop may take next as one quiet stretch (0: a single step next).
+    std::uint64_t quietStretchLength(std::uint64_t outputEvery, const RunObserver* observer);
     /// One step without the hooks.
     void advanceOneStep();
     /// A step's start: the walls' first half kick and drift, the clock. True if it renumbers.
@@ -258,6 +284,8 @@ private:
     std::uint64_t stabilityCheckInterval_ = 1000;
     std::uint64_t sortInterval_ = 0;
     double maxRelativeOverlap_ = 0.5;
+    bool quietStretches_ = true;
+    std::uint64_t stepsInQuietStretches_ = 0;
     double overlapWarning_ = 0.1;
     bool overlapWarned_ = false;
     bool rotation_ = true;

@@ -27,9 +27,12 @@ public:
         wall_ = &walls().emplace<FreeWall>("x1", wallSpecies, Vec3(1, 0, 0), Vec3(w, 0, 0), 1.0,
                                            config().get<double>("free_wall.base_friction"), gravity());
         wall_->setHeld(true);
-        csv().addColumn("wall_velocity", "m/s", [this] { return wall_->normalSpeed(); });
-        csv().addColumn("wall_push", "N", [this] { return wall_->push(); });
-        csv().addColumn("wall_support_load", "N", [this] { return wall_->supportLoad(); });
+        csv().addColumn(
+            "wall_velocity", "m/s", [this] { return wall_->normalSpeed(); }, Sampling::EveryStepWalls);
+        csv().addColumn(
+            "wall_push", "N", [this] { return wall_->push(); }, Sampling::EveryStepWalls);
+        csv().addColumn(
+            "wall_support_load", "N", [this] { return wall_->supportLoad(); }, Sampling::EveryStepWalls);
         return *wall_;
     }
 

@@ -213,18 +213,27 @@ void JanssenBed::loadSettledBed(const std::string& path) {
 }
 
 void JanssenBed::registerColumns() {
-    csv().addColumn("W", "m", [this] { return width(); });
-    csv().addColumn("H_model", "m", [this] { return modelHeight(); });
+    // All but H_measured read the walls and the driver's scalars only (the weight is a sum of masses).
+    constexpr Sampling wallsOnly = Sampling::EveryStepWalls;
+    csv().addColumn(
+        "W", "m", [this] { return width(); }, wallsOnly);
+    csv().addColumn(
+        "H_model", "m", [this] { return modelHeight(); }, wallsOnly);
     csv().addColumn(
         "H_measured", "m", [this] { return measuredHeight(); }, Sampling::Spread);
-    csv().addColumn("F_base", "N", [this] { return baseForce(); });
-    csv().addColumn("F_side_vertical", "N", [this] { return sideWallVerticalForce(); });
-    csv().addColumn("F_base_over_weight", "", [this] { return baseForce() / weight(); });
+    csv().addColumn(
+        "F_base", "N", [this] { return baseForce(); }, wallsOnly);
+    csv().addColumn(
+        "F_side_vertical", "N", [this] { return sideWallVerticalForce(); }, wallsOnly);
+    csv().addColumn(
+        "F_base_over_weight", "", [this] { return baseForce() / weight(); }, wallsOnly);
     for (std::size_t w = 1; w < walls().size(); ++w) {
         const InfiniteWall* wall = &walls()[w];
-        csv().addColumn(wall->name() + "_normal", "N", [wall] { return wall->normal().dot(wall->force()); });
+        csv().addColumn(
+            wall->name() + "_normal", "N", [wall] { return wall->normal().dot(wall->force()); }, wallsOnly);
     }
-    csv().addColumn("phase", "", [this] { return static_cast<double>(phase_); });
+    csv().addColumn(
+        "phase", "", [this] { return static_cast<double>(phase_); }, wallsOnly);
 }
 
 double JanssenBed::width() const {
@@ -246,7 +255,12 @@ double JanssenBed::sideWallVerticalForce() const {
 }
 
 double JanssenBed::weight() const {
-    return particles().totalMass() * gravity().norm();
+    // The sum over the particles is kept until a batch is inserted: the CSV reads it every step.
+    if (weightParticleCount_ != particles().size()) {
+        weight_ = particles().totalMass() * gravity().norm();
+        weightParticleCount_ = particles().size();
+    }
+    return weight_;
 }
 
 double JanssenBed::modelHeight() const {
@@ -282,16 +296,34 @@ void JanssenBed::writeStressProfile(const std::string& path) const {
     writeCsv(measureStressProfile(*this, settings), path);
 }
 
-void JanssenBed::actionsAfterTimeStep() {
+std::uint64_t JanssenBed::profileInterval() {
     if (!profileEvery_) {
-        // Read once: this hook runs every step.
+        // Read once: the hooks run every step.
         profileEvery_ = config().get<bool>("cg.profiles")
                             ? std::max<std::uint64_t>(
                                   1, std::llround(config().get<double>("cg.interval") / timeStepSize()))
                             : 0;
     }
-    if (*profileEvery_ > 0) {
-        const std::uint64_t every = *profileEvery_;
+    return *profileEvery_;
+}
+
+std::uint64_t JanssenBed::settlingCheckInterval() const {
+    // Checking the kinetic energy is O(N): do it once per millisecond of simulated time.
+    return std::max<std::uint64_t>(1, std::llround(1e-3 / timeStepSize()));
+}
+
+std::uint64_t JanssenBed::stepsWithoutActions() {
+    std::uint64_t steps = 0;
+    if (phase_ == Phase::Filling && mustSettle_) {
+        steps = stepsBeforeMultipleOf(settlingCheckInterval());
+    } else if (phase_ == Phase::Stroke) {
+        steps = strokeStepsWithoutEvent();
+    }
+    return std::min(steps, stepsBeforeMultipleOf(profileInterval()));
+}
+
+void JanssenBed::actionsAfterTimeStep() {
+    if (const std::uint64_t every = profileInterval(); every > 0) {
         if (step() % every == 0) {
             const std::string file = name() + "_profile_" + std::to_string(step() / every) + ".csv";
             writeStressProfile((std::filesystem::path(outputDirectory()) / file).string());
@@ -324,9 +356,7 @@ void JanssenBed::fillingStep() {
 }
 
 bool JanssenBed::bedHasSettled() {
-    // Checking the kinetic energy is O(N): do it once per millisecond of simulated time.
-    const auto checkEvery = std::max<std::uint64_t>(1, std::llround(1e-3 / timeStepSize()));
-    if (step() % checkEvery != 0) {
+    if (step() % settlingCheckInterval() != 0) {
         return false;
     }
     const double energy = relativeKineticEnergy();

@@ -26,6 +26,9 @@ public:
     void setupInitialConditions() override;
     void actionsAfterTimeStep() override;
     bool continueSolve() const override { return phase_ != Phase::Done; }
+    /// The steps until the next settling check or CG profile, in filling, or until the stroke's
+    /// end can come (strokeStepsWithoutEvent).
+    std::uint64_t stepsWithoutActions() override;
     void actionsAfterSolve() override;
 
     Phase phase() const { return phase_; }
@@ -55,6 +58,9 @@ protected:
     virtual bool startStroke() { return false; }
     /// Called every step of the stroke; return false when the stroke is over.
     virtual bool strokeStep() { return false; }
+    /// How many of the coming stroke steps strokeStep is sure to return true in, doing nothing
+    /// else (0, the default: it is called every step).
+    virtual std::uint64_t strokeStepsWithoutEvent() { return 0; }
     /// Called once after the stroke.
     virtual void strokeFinished() {}
     /// Writes the coarse-grained vertical profiles of the current state (Kernel/CG/StressProfiles.h)
@@ -78,6 +84,10 @@ private:
     void fillingStep();
     /// During filling: inserts the next batch when due, and says whether the bed has now settled.
     bool bedHasSettled();
+    /// Steps between two checks of bedHasSettled.
+    std::uint64_t settlingCheckInterval() const;
+    /// Steps between two CG profiles (cg.interval), 0 without them.
+    std::uint64_t profileInterval();
 
     SpeciesIndex particleSpecies_ = 0;
     SpeciesIndex wallSpecies_ = 0;
@@ -95,6 +105,9 @@ private:
     std::optional<double> settledTime_;
     bool mustSettle_ = true; ///< false for a loaded bed, unless fill.resettle asks to settle it again
     std::optional<std::uint64_t> profileEvery_; ///< steps between CG profiles, 0 = none
+    // The weight, kept for the CSV, which reads it every step, until particles are inserted.
+    mutable double weight_ = 0.0;
+    mutable std::size_t weightParticleCount_ = 0;
 };
 
 } // namespace janssen

@@ -30,6 +30,15 @@ protected:
 
     bool strokeStep() override { return width() < config().get<double>("wall.end_width"); }
 
+    std::uint64_t strokeStepsWithoutEvent() override {
+        // The wall moves at a constant velocity, so the step at which W passes wall.end_width is
+        // known to within round-off; the last two steps before it are checked one by one.
+        const double velocity = movingWall().velocity().x();
+        const double stepsToEnd =
+            (config().get<double>("wall.end_width") - width()) / (velocity * timeStepSize());
+        return velocity > 0.0 && stepsToEnd > 3.0 ? static_cast<std::uint64_t>(stepsToEnd) - 2 : 0;
+    }
+
     void strokeFinished() override {
         movingWall().setFixed();
         printForceBalance("end of stroke");

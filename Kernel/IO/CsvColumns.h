@@ -3,12 +3,15 @@
 /// The quantities a driver adds to the CSV time series (`<output>/<name>.csv`), each a function
 /// read during the run:
 ///
-///     csv().addColumn("W", "m", [this] { return width(); });
+///     csv().addColumn("W", "m", [this] { return width(); }, Sampling::EveryStepWalls);
 ///     csv().addColumn("packing_fraction", "", [this] { return packing(); }, Sampling::Spread);
 ///
 /// Every row of the CSV is an average over its sample interval. A column read every step costs one
 /// call per step (use it for cheap values: wall forces, driver scalars); a Spread column is read at
-/// a fixed number of evenly spaced steps per interval (use it for O(N) quantities).
+/// a fixed number of evenly spaced steps per interval (use it for O(N) quantities). A column read
+/// every step that needs no particle should say so (EveryStepWalls): the time loop may then take
+/// the steps between two Spread samples as one quiet stretch (DPMBase::quietTimeSteps), reading it
+/// between steps, where the particles are half a step ahead.
 
 #include <cstddef>
 #include <functional>
@@ -19,8 +22,11 @@ namespace janssen {
 
 /// How often a CSV column is read within each row's interval.
 enum class Sampling {
-    EveryStep, ///< averaged over every step of the interval
+    EveryStep, ///< averaged over every step of the interval; may read anything
     Spread,    ///< averaged over csvSpreadSamplesPerRow evenly spaced steps of the interval
+    /// Averaged over every step, like EveryStep, and reads no particle: only the walls, the clock
+    /// and the driver's own scalars, so it may be read between the steps of a quiet stretch.
+    EveryStepWalls,
 };
 
 /// How many evenly spaced steps of each CSV interval a Spread column is read at.

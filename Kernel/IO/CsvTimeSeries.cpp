@@ -2,6 +2,7 @@
 
 #include "IO/AtomicFile.h"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <stdexcept>
@@ -62,6 +63,10 @@ CsvTimeSeries::CsvTimeSeries(std::filesystem::path path, std::vector<CsvColumn> 
     for (std::uint64_t j = 0; j < samples; ++j) {
         spreadSampleSteps_.push_back(((2 * j + 1) * stepsPerRow_ + samples) / (2 * samples));
     }
+    for (const auto& column : columns_) {
+        anyColumnMayReadParticlesEveryStep_ =
+            anyColumnMayReadParticlesEveryStep_ || column.sampling == Sampling::EveryStep;
+    }
     partPath_ = path_;
     partPath_ += ".part";
     const std::vector<std::string> keptRows =
@@ -104,11 +109,25 @@ bool CsvTimeSeries::isSpreadSample(std::uint64_t stepInRow) const {
     return false;
 }
 
+std::uint64_t CsvTimeSeries::stepsReadingOnlyWalls(std::uint64_t step) const {
+    if (anyColumnMayReadParticlesEveryStep_) {
+        return 0;
+    }
+    // Up to the next Spread sample or row end, whichever comes first (a row ends with its last step).
+    const std::uint64_t position = stepInRow(step) % stepsPerRow_; // 0 at a row's end
+    std::uint64_t next = stepsPerRow_;
+    for (const std::uint64_t sampleStep : spreadSampleSteps_) {
+        if (sampleStep > position) {
+            next = std::min(next, sampleStep);
+        }
+    }
+    return next - position - 1;
+}
+
 void CsvTimeSeries::record(double time, std::uint64_t step) {
-    const std::uint64_t stepInRow = (step + stepsPerRow_ - 1) % stepsPerRow_ + 1;
-    const bool spreadSample = isSpreadSample(stepInRow);
+    const bool spreadSample = isSpreadSample(stepInRow(step));
     for (std::size_t c = 0; c < columns_.size(); ++c) {
-        if (columns_[c].sampling == Sampling::EveryStep || spreadSample) {
+        if (columns_[c].sampling != Sampling::Spread || spreadSample) {
             sums_[c] += columns_[c].value();
             ++counts_[c];
         }

@@ -38,6 +38,10 @@ public:
 
     /// Call after every step, with the time and step number after it.
     void record(double time, std::uint64_t step);
+    /// How many of the steps after `step` read only EveryStepWalls columns and end no row: record()
+    /// may be called for them between the steps of a quiet stretch. Zero if any column is read
+    /// every step without saying that it reads no particle (Sampling::EveryStep).
+    std::uint64_t stepsReadingOnlyWalls(std::uint64_t step) const;
     /// Writes the unfinished last row (if any step is in it), then moves `<path>.part` to `<path>`.
     void finish();
     /// Copies the complete rows written so far to `<path>` (through a temporary file and a rename).
@@ -51,6 +55,8 @@ public:
     std::string header() const;
 
 private:
+    /// The step's position in its row, 1..stepsPerRow.
+    std::uint64_t stepInRow(std::uint64_t step) const { return (step + stepsPerRow_ - 1) % stepsPerRow_ + 1; }
     bool isSpreadSample(std::uint64_t stepInRow) const;
     void writeRow();
 
@@ -58,7 +64,8 @@ private:
     std::filesystem::path partPath_;
     std::vector<CsvColumn> columns_;
     std::uint64_t stepsPerRow_;
-    std::vector<std::uint64_t> spreadSampleSteps_; ///< positions 1..stepsPerRow within a row
+    std::vector<std::uint64_t> spreadSampleSteps_;    ///< positions 1..stepsPerRow within a row
+    bool anyColumnMayReadParticlesEveryStep_ = false; ///< some column is Sampling::EveryStep
     std::ofstream part_;
     bool finished_ = false;
     bool publishedOnce_ = false;

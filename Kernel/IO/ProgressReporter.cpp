@@ -31,16 +31,17 @@ std::string duration(double seconds) {
 
 } // namespace
 
-ProgressReporter::ProgressReporter(std::ostream& out, bool interactive, double startTime, double endTime)
+ProgressReporter::ProgressReporter(std::ostream& out, bool interactive, double startTime, double endTime,
+                                   std::uint64_t startStep)
     : out_(out), interactive_(interactive), startTime_(startTime), endTime_(endTime), started_(Clock::now()),
-      lastPrinted_(started_) {}
+      lastPrinted_(started_), startStep_(startStep) {}
 
 bool ProgressReporter::stderrIsTerminal() {
     return isatty(STDERR_FILENO) == 1;
 }
 
-void ProgressReporter::update(double time, std::uint64_t /*step*/, std::size_t particleCount) {
-    ++steps_;
+void ProgressReporter::update(double time, std::uint64_t step, std::size_t particleCount) {
+    steps_ = step - startStep_;
     const double span = endTime_ - startTime_;
     const double fractionDone = span > 0.0 ? std::clamp((time - startTime_) / span, 0.0, 1.0) : 1.0;
     if (interactive_) {

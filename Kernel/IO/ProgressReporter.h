@@ -16,10 +16,13 @@ namespace janssen {
 /// Prints the progress line of a run on a stream (see the file comment).
 class ProgressReporter {
 public:
-    /// `interactive`: redraw in place (stderr is a terminal); the run goes from startTime to endTime.
-    ProgressReporter(std::ostream& out, bool interactive, double startTime, double endTime);
+    /// `interactive`: redraw in place (stderr is a terminal); the run goes from startTime to endTime
+    /// and starts after step `startStep`.
+    ProgressReporter(std::ostream& out, bool interactive, double startTime, double endTime,
+                     std::uint64_t startStep);
 
-    /// Call after every step; cheap when it prints nothing (one clock read).
+    /// Call after a step (not necessarily every one: the rate counts the steps since startStep);
+    /// cheap when it prints nothing (one clock read).
     void update(double time, std::uint64_t step, std::size_t particleCount);
     /// Ends the in-place line with a newline (on a terminal).
     void finish(double time, std::uint64_t step, std::size_t particleCount);
@@ -37,8 +40,9 @@ private:
     double endTime_;
     Clock::time_point started_;
     Clock::time_point lastPrinted_;
-    std::uint64_t steps_ = 0;
-    int nextTenth_ = 1; ///< the next multiple of 10 % a non-interactive report waits for
+    std::uint64_t startStep_;
+    std::uint64_t steps_ = 0; ///< taken since startStep, at the last update
+    int nextTenth_ = 1;       ///< the next multiple of 10 % a non-interactive report waits for
     bool printedInPlace_ = false;
 };
 

@@ -61,7 +61,9 @@ void RunOutput::addStandardColumns(const DPMBase& simulation, CsvColumns& column
         const std::string prefix = columnPrefix(simulation.walls()[w].name());
         for (int axis = 0; axis < 3; ++axis) {
             const std::string name = prefix + "_f" + "xyz"[axis];
-            columns.addColumn(name, "N", [sim, w, axis] { return sim->walls()[w].force()[axis]; });
+            columns.addColumn(
+                name, "N", [sim, w, axis] { return sim->walls()[w].force()[axis]; },
+                Sampling::EveryStepWalls);
         }
     }
 }
@@ -90,7 +92,7 @@ void RunOutput::started(const DPMBase& simulation) {
     }
     if (settings_.progress) {
         progress_.emplace(std::cerr, ProgressReporter::stderrIsTerminal(), simulation.time(),
-                          simulation.timeMax());
+                          simulation.timeMax(), simulation.step());
     }
 }
 
@@ -107,6 +109,21 @@ void RunOutput::stepped(const DPMBase& simulation) {
     }
     if (progress_) {
         progress_->update(simulation.time(), step, simulation.particles().size());
+    }
+}
+
+std::uint64_t RunOutput::stepsNeedingOnlyWalls(const DPMBase& simulation) const {
+    std::uint64_t steps = std::min(simulation.stepsBeforeMultipleOf(vtk_ ? vtkEvery_ : 0),
+                                   simulation.stepsBeforeMultipleOf(settings_.restartInterval));
+    if (csv_) {
+        steps = std::min(steps, csv_->stepsReadingOnlyWalls(simulation.step()));
+    }
+    return steps;
+}
+
+void RunOutput::steppedBetweenSteps(const DPMBase& simulation) {
+    if (csv_) {
+        csv_->record(simulation.time(), simulation.step());
     }
 }
 

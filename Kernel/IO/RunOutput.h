@@ -28,6 +28,8 @@ public:
 
     void started(const DPMBase& simulation) override;
     void stepped(const DPMBase& simulation) override;
+    std::uint64_t stepsNeedingOnlyWalls(const DPMBase& simulation) const override;
+    void steppedBetweenSteps(const DPMBase& simulation) override;
     bool stopRequested() const override { return StopSignalHandler::received() != 0; }
     void finished(const DPMBase& simulation) override;
 

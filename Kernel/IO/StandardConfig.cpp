@@ -11,6 +11,10 @@ void declareStandardKeys(ConfigSchema& schema) {
                      Range::nonNegative());
     schema.addDouble("time.step_fraction", 0.02, "", "time step as a fraction of the smallest contact time",
                      Range::leftOpen(0.0, 0.2));
+    schema.addBool("time.quiet_stretches", true,
+                   "take the steps in which no hook or output has work (between two CSV samples) as one "
+                   "quiet stretch: the same trajectory and output bit for bit, faster "
+                   "(Documentation/Performance.md); false = one step at a time");
 
     schema.addString("output.name", "simulation", "base name of every output file");
     schema.addDouble("output.csv_interval", 0.01, "s",
@@ -58,6 +62,7 @@ void applyStandardKeys(const Config& config, DPMBase& simulation) {
     } else {
         simulation.setTimeStepFraction(config.get<double>("time.step_fraction"));
     }
+    simulation.setQuietStretches(config.get<bool>("time.quiet_stretches"));
     simulation.random() = RandomGenerator(config.get<std::uint64_t>("random.seed"));
     simulation.interactions().setThreadCount(config.get<unsigned>("parallel.threads"));
     simulation.setSortInterval(config.get<std::uint64_t>("parallel.sort_interval"));

@@ -7,6 +7,8 @@
 #include "StaticBedJanssen.h"
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 
 using namespace janssen;
@@ -41,6 +43,40 @@ double mean(const std::vector<double>& values, std::size_t begin, std::size_t en
     return std::accumulate(values.begin() + static_cast<std::ptrdiff_t>(begin),
                            values.begin() + static_cast<std::ptrdiff_t>(end), 0.0) /
            static_cast<double>(end - begin);
+}
+
+std::string fileText(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// Runs `Driver` with `settings` twice, with quiet stretches and without, and expects the same CSV
+/// bytes and the same final grains, and most steps taken in stretches.
+template <class Driver>
+void expectQuietStretchesChangeNothing(const std::string& name, std::vector<std::string> settings) {
+    Driver single;
+    Driver quiet;
+    const auto singleDirectory = freshDirectory(name + "-single");
+    const auto quietDirectory = freshDirectory(name + "-quiet");
+    settings.push_back("time.quiet_stretches=false");
+    ASSERT_EQ(runDriver(single, singleDirectory, settings), 0);
+    settings.back() = "time.quiet_stretches=true";
+    ASSERT_EQ(runDriver(quiet, quietDirectory, settings), 0);
+    EXPECT_EQ(single.stepsInQuietStretches(), 0u);
+    // All steps but those at the CSV's ten samples per 250-step row and the drivers' checks.
+    EXPECT_GT(static_cast<double>(quiet.stepsInQuietStretches()), 0.8 * static_cast<double>(quiet.step()));
+    ASSERT_EQ(single.step(), quiet.step());
+    const std::string csvName = single.name() + ".csv";
+    const std::string csv = fileText(singleDirectory / csvName);
+    EXPECT_GT(csv.size(), 1000u);
+    EXPECT_TRUE(csv == fileText(quietDirectory / csvName)) << "the CSV files differ";
+    ASSERT_EQ(single.particles().size(), quiet.particles().size());
+    for (std::size_t i = 0; i < single.particles().size(); ++i) {
+        ASSERT_EQ(single.particles().position[i], quiet.particles().position[i]) << "particle " << i;
+        ASSERT_EQ(single.particles().velocity[i], quiet.particles().velocity[i]) << "particle " << i;
+        ASSERT_EQ(single.particles().angularVelocity[i], quiet.particles().angularVelocity[i])
+            << "particle " << i;
+    }
 }
 
 } // namespace
@@ -83,6 +119,21 @@ TEST_F(JanssenDriver, MovingWallMovesAtExactlyTheSetVelocityAndTheBaseLoadRises)
     // the stroke exceeds that over the first fifth.
     const std::size_t fifth = time.size() / 5;
     EXPECT_GT(mean(base, time.size() - fifth, time.size()), mean(base, 0, fifth) + 0.05);
+}
+
+TEST_F(JanssenDriver, QuietStretchesGiveTheCsvAndTrajectoryOfSingleStepsBitForBit) {
+    // The time loop takes the steps in which neither the driver's hooks nor the output have work as
+    // quiet stretches (DPMBase::quietTimeSteps) and reads the CSV's wall columns between their
+    // steps. That must change nothing: the same CSV bytes and the same final grains, on one and two
+    // threads, in a stroke (from the shared bed) and in a pour (which checks for rest every 1 ms).
+    for (const std::string threads : {"1", "2"}) {
+        SCOPED_TRACE(threads + " thread(s)");
+        expectQuietStretchesChangeNothing<MovingWallJanssen>(
+            "stroke-" + threads, fromBed({"wall.end_width=0.03", "parallel.threads=" + threads}));
+        auto pour = fastSettings(150);
+        pour.push_back("parallel.threads=" + threads);
+        expectQuietStretchesChangeNothing<StaticBedJanssen>("pour-" + threads, pour);
+    }
 }
 
 TEST_F(JanssenDriver, HeavyFreeWallStaysLightFreeWallMovesThenStops) {

@@ -260,7 +260,7 @@ TEST(SolveFromCommandLine, ARestartTakesItsConfigFromTheFileAndSetOverridesIt) {
 
 TEST(Progress, ALogGetsAPlainLineEveryTenPercent) {
     std::ostringstream log;
-    ProgressReporter progress(log, false, 0.0, 1.0);
+    ProgressReporter progress(log, false, 0.0, 1.0, 0);
     for (int step = 1; step <= 1000; ++step) {
         progress.update(1e-3 * step, static_cast<std::uint64_t>(step), 10);
     }
@@ -275,7 +275,7 @@ TEST(Progress, ALogGetsAPlainLineEveryTenPercent) {
 
 TEST(Progress, ATerminalGetsOneLineRedrawnInPlace) {
     std::ostringstream terminal;
-    ProgressReporter progress(terminal, true, 0.0, 1.0);
+    ProgressReporter progress(terminal, true, 0.0, 1.0, 0);
     progress.update(0.5, 1, 10); // too soon after the start to draw
     progress.finish(0.5, 1, 10);
     EXPECT_EQ(terminal.str(), "");

@@ -130,6 +130,50 @@ class SceneWithColumns : public TinyScene {
 };
 } // namespace
 
+TEST(Csv, QuietStretchesEndJustBeforeEachSpreadSampleAndRowEnd) {
+    // stepsReadingOnlyWalls(s) = k promises that steps s+1 .. s+k read no Spread column and end no
+    // row, so the time loop may take them as a quiet stretch; step s+k+1 must then be one that does
+    // (the stretch is no shorter than it may be). Checked against the reads and rows of every step
+    // of three rows, from any step of the first.
+    const TemporaryDirectory directory;
+    Clock clock;
+    bool spreadRead = false;
+    CsvColumns columns;
+    columns.addColumn(
+        "wall_force", "N", [] { return 1.0; }, Sampling::EveryStepWalls);
+    columns.addColumn(
+        "energy", "J",
+        [&] {
+            spreadRead = true;
+            return 2.0;
+        },
+        Sampling::Spread);
+    const std::uint64_t stepsPerRow = 37; // not a multiple of the samples per row
+    CsvTimeSeries series(directory.path() / "run.csv", columns.columns(), stepsPerRow);
+    std::vector<bool> needsMore{true}; // by step; step 0 is the start
+    std::vector<std::uint64_t> promised;
+    for (std::uint64_t k = 0; k < 3 * stepsPerRow; ++k) {
+        promised.push_back(series.stepsReadingOnlyWalls(clock.step));
+        const std::size_t rows = series.rowCount();
+        spreadRead = false;
+        clock.advance(series, 1);
+        needsMore.push_back(spreadRead || series.rowCount() > rows);
+    }
+    for (std::uint64_t step = 0; step < stepsPerRow; ++step) {
+        const std::uint64_t quiet = promised[step];
+        for (std::uint64_t later = step + 1; later <= step + quiet; ++later) {
+            EXPECT_FALSE(needsMore[later]) << "step " << later << " in the stretch after " << step;
+        }
+        EXPECT_TRUE(needsMore[step + quiet + 1]) << "the stretch after step " << step << " ends early";
+    }
+    // A column read every step that may read the particles allows no stretch at all.
+    CsvColumns anyColumns = columns;
+    anyColumns.addColumn("particle_height", "m", [] { return 3.0; });
+    const CsvTimeSeries strict(directory.path() / "strict.csv", anyColumns.columns(), stepsPerRow);
+    EXPECT_EQ(strict.stepsReadingOnlyWalls(0), 0u);
+    EXPECT_EQ(strict.stepsReadingOnlyWalls(stepsPerRow), 0u);
+}
+
 TEST(Csv, ARunWritesTheStandardAndTheDriversColumns) {
     const TemporaryDirectory directory;
     SceneWithColumns scene; // dt = 20 us, 10 ms: 500 steps; rows of 2 ms = 100 steps
