@@ -112,6 +112,22 @@ public:
 
     bool continueSolve() const override { return !finished_; }
 
+    // The steps in which the hook above has nothing to do: the time loop takes them as one quiet
+    // stretch (DPMBase::quietTimeSteps), the same bits and faster.
+    std::uint64_t stepsWithoutActions() override {
+        if (finished_) {
+            return 0;
+        }
+        if (stage_ == Stage::Pour) {
+            return stepsBeforeMultipleOf(restCheckInterval());
+        }
+        // The move ends at a set time; the last two steps before it are checked one by one, for
+        // round-off in the sum of the steps.
+        const double stepsToEnd =
+            (moveStart_ + config().get<double>("tube.move_time") - time()) / timeStepSize();
+        return stepsToEnd > 3.0 ? static_cast<std::uint64_t>(stepsToEnd) - 2 : 0;
+    }
+
     void actionsAfterSolve() override {
         if (!finished_) {
             std::printf("stopped at t = %.4f s before the %s stage was over\n", time(),
@@ -215,22 +231,37 @@ private:
 
     void addCsvColumns() {
         // Every row of <name>.csv is an average over output.csv_interval (the time column is its middle).
-        csv().addColumn("stage", "", [this] { return stage_ == Stage::Pour ? 0.0 : 1.0; });
-        csv().addColumn("wall_velocity", "m/s", [this] { return sideWalls_[0]->velocity().z(); });
-        csv().addColumn("wall_shift", "m", [this] { return wallShift(); });
-        csv().addColumn("F_base", "N", [this] { return baseForce(); });
-        csv().addColumn("F_side_walls", "N", [this] { return sideWallForce(); });
-        csv().addColumn("apparent_mass", "kg", [this] { return apparentMass(); });
-        csv().addColumn("apparent_mass_over_mass", "", [this] { return apparentMass() / mass(); });
+        // These read the walls and the driver's own numbers (and the grains' masses), never where
+        // a grain is or how fast it moves, so they may be read between the steps of a quiet stretch.
+        constexpr Sampling wallsOnly = Sampling::EveryStepWalls;
+        csv().addColumn(
+            "stage", "", [this] { return stage_ == Stage::Pour ? 0.0 : 1.0; }, wallsOnly);
+        csv().addColumn(
+            "wall_velocity", "m/s", [this] { return sideWalls_[0]->velocity().z(); }, wallsOnly);
+        csv().addColumn(
+            "wall_shift", "m", [this] { return wallShift(); }, wallsOnly);
+        csv().addColumn(
+            "F_base", "N", [this] { return baseForce(); }, wallsOnly);
+        csv().addColumn(
+            "F_side_walls", "N", [this] { return sideWallForce(); }, wallsOnly);
+        csv().addColumn(
+            "apparent_mass", "kg", [this] { return apparentMass(); }, wallsOnly);
+        csv().addColumn(
+            "apparent_mass_over_mass", "", [this] { return apparentMass() / mass(); }, wallsOnly);
         // bedHeight() loops over every grain: read it at a few steps per row, not every step.
         csv().addColumn(
             "H_measured", "m", [this] { return bedHeight(); }, Sampling::Spread);
     }
 
+    /// Steps between two checks of bedIsAtRest: summing the kinetic energy costs a loop over the
+    /// grains, and once per millisecond is enough.
+    std::uint64_t restCheckInterval() const {
+        return std::max<std::uint64_t>(1, std::llround(1e-3 / timeStepSize()));
+    }
+
     /// True once the kinetic energy has stayed below pour.rest_energy x M g d for pour.rest_time.
     bool bedIsAtRest() {
-        // Summing the kinetic energy costs a loop over the grains: once per millisecond is enough.
-        if (step() % std::max<std::uint64_t>(1, std::llround(1e-3 / timeStepSize())) != 0) {
+        if (step() % restCheckInterval() != 0) {
             return false;
         }
         const double relativeEnergy = particles().kineticEnergy() / (weight() * diameter_);

@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Times a Janssen driver's stroke with quiet stretches and with single steps, in turn.
+
+    /usr/bin/python3 Tests/Benchmarks/driver-stretches-benchmark.py [--rounds 5] [--threads 1,2]
+        [--end-width 0.035] [--bed FILE]
+
+The README's main job (Drivers/Janssen/configs/main-job.ini: N = 3183, tc = 1e-4 s, dt = 2e-6 s,
+the x = W wall at 0.1 m/s, a CSV row every 5 ms, VTK every 50 ms) from its settled bed, the stroke
+cut short at --end-width (default 0.035 m: 0.1 s, 5e4 steps). Each round runs every thread count
+with time.quiet_stretches=true and =false, one after the other, so that a slow minute of the
+machine falls on both; the table gives each variant's median rate and range over the rounds
+(particle-timesteps per second of the whole command, loading the bed included) and the median of
+the rounds' ratios stretches / single steps. The two variants' CSV files must be the same bytes
+(exit code 1 if not). Needs the release build. Without --bed, the first run pours and settles the
+bed (the main job's filling, about 40 s on the AMD machine) in build/driver-stretches/ and later
+runs reuse it. The time loop's stretches are described in Documentation/Architecture.md, "How a
+run flows"; the figures are in Documentation/Performance.md.
+"""
+
+import argparse
+import configparser
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+DRIVER = os.path.join(ROOT, "build", "release", "Drivers", "Janssen", "MovingWall")
+CONFIG = os.path.join(ROOT, "Drivers", "Janssen", "configs", "main-job.ini")
+
+
+def run_driver(output, settings):
+    """Runs the driver; returns its wall-clock seconds. Exits with code 2 if it fails."""
+    command = [DRIVER, "--config", CONFIG, "--output", output, "--set", "output.progress=false"]
+    for setting in settings:
+        command += ["--set", setting]
+    start = time.perf_counter()
+    result = subprocess.run(command, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    if result.returncode != 0:
+        sys.exit(f"error: {' '.join(command)} failed with exit code {result.returncode}:\n{result.stderr}")
+    return seconds
+
+
+def csv_rows(path):
+    with open(path, encoding="utf-8") as csv:
+        return csv.read().splitlines()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--rounds", type=int, default=5, help="rounds of every variant (default 5)")
+    parser.add_argument("--threads", default="1,2", help="thread counts, comma-separated (default 1,2)")
+    parser.add_argument("--end-width", type=float, default=0.035, help="width the stroke ends at [m]")
+    parser.add_argument("--bed", help="a settled bed (default: pour one in build/driver-stretches)")
+    arguments = parser.parse_args()
+    if arguments.rounds < 1:
+        sys.exit("error: --rounds must be at least 1")
+    try:
+        thread_counts = [int(t) for t in arguments.threads.split(",")]
+    except ValueError:
+        sys.exit(f"error: --threads '{arguments.threads}' is not a comma-separated list of integers")
+    if not all(1 <= t <= 256 for t in thread_counts):
+        sys.exit("error: --threads must be between 1 and 256")
+    if not (0.025 < arguments.end_width <= 0.125):
+        sys.exit("error: --end-width must be in (0.025, 0.125] m (the bed is 0.025 m wide)")
+    if not os.access(DRIVER, os.X_OK):
+        sys.exit(f"error: {DRIVER} is missing; build with cmake --preset release && "
+                 "cmake --build --preset release")
+
+    work = os.path.join(ROOT, "build", "driver-stretches")
+    os.makedirs(work, exist_ok=True)
+    bed = arguments.bed or os.path.join(work, "bed", "main-job_bed.restart")
+    if not os.path.exists(bed):
+        if arguments.bed:
+            sys.exit(f"error: the bed file '{bed}' does not exist")
+        print("pouring and settling the main job's bed (once) ...", flush=True)
+        run_driver(os.path.join(work, "bed"), ["wall.end_width=0.02501", "output.vtk_interval=0"])
+
+    # The stroke's steps: the wall's travel over its speed times the time step (main-job.ini's).
+    config = configparser.ConfigParser()
+    config.read(CONFIG)
+    time_step = config.getfloat("species", "contact_time") * config.getfloat("time", "step_fraction",
+                                                                            fallback=0.02)
+    steps = round((arguments.end_width - 0.025) / (config.getfloat("wall", "velocity") * time_step))
+    rates = {}
+    ratios = {t: [] for t in thread_counts}
+    for round_index in range(arguments.rounds):
+        print(f"round {round_index + 1} of {arguments.rounds}", flush=True)
+        for threads in thread_counts:
+            seconds = {}
+            for stretches in ("true", "false"):
+                output = os.path.join(work, f"threads{threads}-stretches-{stretches}")
+                seconds[stretches] = run_driver(output, [
+                    f"fill.bed_file={bed}", f"wall.end_width={arguments.end_width}",
+                    f"parallel.threads={threads}", f"time.quiet_stretches={stretches}"])
+            rows = {s: csv_rows(os.path.join(work, f"threads{threads}-stretches-{s}", "main-job.csv"))
+                    for s in ("true", "false")}
+            if rows["true"] != rows["false"]:
+                print(f"error: the CSV files of {threads} thread(s) differ between stretches and "
+                      "single steps", file=sys.stderr)
+                sys.exit(1)
+            for stretches, value in seconds.items():
+                rates.setdefault((threads, stretches), []).append(3183 * steps / value)
+            ratios[threads].append(seconds["false"] / seconds["true"])
+
+    print(f"\nthe main job's stroke to W = {arguments.end_width} m from its settled bed: {steps} "
+          f"steps of 3183 grains, {arguments.rounds} rounds")
+    print("| threads | quiet stretches [particle-timesteps/s] | single steps | stretches / single "
+          "(median of the rounds' ratios, range) |")
+    print("| ---: | ---: | ---: | ---: |")
+    for threads in thread_counts:
+        cells = []
+        for stretches in ("true", "false"):
+            values = rates[(threads, stretches)]
+            cells.append(f"{statistics.median(values):.3g} ({min(values):.3g}-{max(values):.3g})")
+        r = ratios[threads]
+        print(f"| {threads} | {cells[0]} | {cells[1]} | {statistics.median(r):.3f} "
+              f"({min(r):.3f}-{max(r):.3f}) |")
+    print("the CSV files of the two variants are the same bytes on every thread count")
+
+
+if __name__ == "__main__":
+    main()
