@@ -27,6 +27,12 @@ double processCpuSeconds() {
     return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
+double threadCpuSeconds() {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
 /// Restores the calling thread's allowed cores when it goes out of scope.
 class AllowedCoresGuard {
 public:
@@ -148,16 +154,18 @@ TEST(ThreadTeam, ARestingTeamSleepsAtOnceAndWakesForTheNextJob) {
     // Without rest() an idle worker spins and then yields its core for up to 2 ms after each job;
     // with it, a worker sleeps at its next clock check (a few microseconds). 40 pauses of 3 ms
     // then cost two workers well under the 160 ms of CPU time that yielding through them would,
-    // and every job still runs on every member.
+    // and every job still runs on every member. Only the workers' time is counted: this thread's
+    // wait for them at each job's end, which CTest's other tests on the same cores can stretch to
+    // milliseconds, is not what rest() is about.
     ThreadTeam team(3);
     std::atomic<int> runs{0};
-    const double cpuBefore = processCpuSeconds();
+    const double workersBefore = processCpuSeconds() - threadCpuSeconds();
     for (int pause = 0; pause < 40; ++pause) {
         team.run([&](unsigned) { runs.fetch_add(1); });
         team.rest();
         std::this_thread::sleep_for(std::chrono::milliseconds(3));
     }
-    const double cpu = processCpuSeconds() - cpuBefore;
+    const double cpu = processCpuSeconds() - threadCpuSeconds() - workersBefore;
     EXPECT_EQ(runs.load(), 120);
     EXPECT_LT(cpu, 0.04);
 }
