@@ -426,15 +426,13 @@ std::uint64_t DPMBase::quietStretchLength(std::uint64_t outputEvery, const RunOb
     }
     // The loop's end is a comparison of times, which round-off may move by a step: the last
     // steps before it are single.
-    const double stepsLeft = (timeMax_ - 0.5 * timeStep_ - time_) / timeStep_;
-    const double certainlyLeft = std::floor(stepsLeft) - 1.0;
-    if (!(certainlyLeft >= 1.0)) {
-        return 0;
-    }
-    if (certainlyLeft < static_cast<double>(steps)) {
-        steps = static_cast<std::uint64_t>(certainlyLeft);
-    }
-    return steps;
+    return std::min(steps, stepsSurelyBefore(timeMax_ - 0.5 * timeStep_));
+}
+
+std::uint64_t DPMBase::stepsSurelyBefore(double time) const {
+    const double whole = std::floor((time - time_) / timeStep_);
+    // (Also 0 for a NaN, or a time step of zero before initialize().)
+    return whole > 2.0 && std::isfinite(whole) ? static_cast<std::uint64_t>(whole) - 2 : 0;
 }
 
 std::string DPMBase::stateDumpPath() const {

@@ -190,6 +190,10 @@ public:
     std::uint64_t stepsBeforeMultipleOf(std::uint64_t every) const {
         return every > 0 ? every - step_ % every - 1 : std::numeric_limits<std::uint64_t>::max();
     }
+    /// How many more steps surely end before simulated time `time`, whatever the round-off in the
+    /// sum of the steps: the whole steps before it less two (0 if that is not positive). The
+    /// steps in which an action due at `time` does nothing.
+    std::uint64_t stepsSurelyBefore(double time) const;
     /// The time step chosen by initialize() [s] (zero before).
     double timeStepSize() const { return timeStep_; }
     /// Smallest contact time over the species pairs that the scene's particles and walls use.

@@ -31,12 +31,13 @@ protected:
     bool strokeStep() override { return width() < config().get<double>("wall.end_width"); }
 
     std::uint64_t strokeStepsWithoutEvent() override {
-        // The wall moves at a constant velocity, so the step at which W passes wall.end_width is
-        // known to within round-off; the last two steps before it are checked one by one.
+        // The wall moves at a constant velocity, so the time at which W passes wall.end_width is
+        // known to within round-off.
         const double velocity = movingWall().velocity().x();
-        const double stepsToEnd =
-            (config().get<double>("wall.end_width") - width()) / (velocity * timeStepSize());
-        return velocity > 0.0 && stepsToEnd > 3.0 ? static_cast<std::uint64_t>(stepsToEnd) - 2 : 0;
+        if (!(velocity > 0.0)) {
+            return 0;
+        }
+        return stepsSurelyBefore(time() + (config().get<double>("wall.end_width") - width()) / velocity);
     }
 
     void strokeFinished() override {

@@ -121,11 +121,8 @@ public:
         if (stage_ == Stage::Pour) {
             return stepsBeforeMultipleOf(restCheckInterval());
         }
-        // The move ends at a set time; the last two steps before it are checked one by one, for
-        // round-off in the sum of the steps.
-        const double stepsToEnd =
-            (moveStart_ + config().get<double>("tube.move_time") - time()) / timeStepSize();
-        return stepsToEnd > 3.0 ? static_cast<std::uint64_t>(stepsToEnd) - 2 : 0;
+        // The move ends at a set time.
+        return stepsSurelyBefore(moveStart_ + config().get<double>("tube.move_time"));
     }
 
     void actionsAfterSolve() override {
