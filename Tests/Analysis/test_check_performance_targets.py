@@ -70,3 +70,9 @@ def test_an_upper_bound_is_met_only_below_it():
     memory.values = [1023.0]
     assert not memory.missed()
     assert targets.Target("not run", 1.0).row().endswith("| not measured | | |")
+
+
+def test_the_round_trip_is_read_from_core_to_core_benchmark():
+    output = "core 0 <-> core 1: round trip median 151.2 ns (blocks 147.0-160.3 ns, 5 blocks of 200000)\n"
+    assert targets.round_trip(output) == "151.2 ns"
+    assert targets.round_trip("error: core-to-core-benchmark needs two allowed cores, the process has 1\n") == "?"

@@ -13,7 +13,8 @@ it. Everything the benchmarks print goes to a log next to the table.
 Default (about 5 minutes on the 2-core machine): one thread (core 0), two threads against one,
 the moving wall against the settled bed (core 0), and the thread-independence tests. Before the
 first round and after the last, host-gaps-benchmark measures for 2 s how much of the cores the
-machine takes away (a line below the table, no target: the two-thread figures depend on it). Each
+machine takes away, and core-to-core-benchmark how long a cache line takes to go from one core to
+the other and back (lines below the table, no target: the two-thread figures depend on both). Each
 round's two-thread comparison also times two copies of the bed at once, each on one thread pinned
 to a core of its own (settled-bed-benchmark's `separate` variant, repeat by repeat in turn with the
 others), and reports below the table (no target) what they give against one thread, and what two
@@ -39,6 +40,7 @@ BENCHMARKS = os.path.join(ROOT, "build", "release", "Tests", "Benchmarks")
 SETTLED = os.path.join(BENCHMARKS, "settled-bed-benchmark")
 SCALING = os.path.join(BENCHMARKS, "scaling-benchmark")
 HOST_GAPS = os.path.join(BENCHMARKS, "host-gaps-benchmark")
+CORE_TO_CORE = os.path.join(BENCHMARKS, "core-to-core-benchmark")
 LAMMPS_SCRIPT = os.path.join(ROOT, "Tests", "Benchmarks", "lammps", "run-lammps-comparison.sh")
 SCALING_SIZES = "0,1,3,10,32,100,316"  # bed copies: 1000 to 1.0e6 grains
 
@@ -109,6 +111,12 @@ def host_gaps_line(output):
     return f"{per_core}, either core {either.group(1) if either else '?'} %"
 
 
+def round_trip(output):
+    """core-to-core-benchmark's median round trip, e.g. '151.2 ns'."""
+    found = re.search(r"round trip median (\S+ ns)", output)
+    return found.group(1) if found else "?"
+
+
 def last_rate(output):
     """The final `particle-timesteps/s: X` line of a settled-bed-benchmark run."""
     return float(re.findall(r"^particle-timesteps/s: (\S+)", output, re.M)[-1])
@@ -153,7 +161,7 @@ def main():
     args = parser.parse_args()
     if args.rounds < 1:
         parser.error("--rounds must be at least 1")
-    for binary in (SETTLED, SCALING, HOST_GAPS):
+    for binary in (SETTLED, SCALING, HOST_GAPS, CORE_TO_CORE):
         if not os.access(binary, os.X_OK):
             sys.exit(f"error: {binary} not found; build first: cmake --preset release && cmake --build --preset release")
 
@@ -190,6 +198,7 @@ def main():
     sitting.run([SETTLED, "--steps", "10", "--repeats", "1"])
 
     host_gaps = [host_gaps_line(sitting.run([HOST_GAPS, "--seconds", "2"]))]
+    round_trips = [round_trip(sitting.run([CORE_TO_CORE]))]
     for r in range(args.rounds):
         print(f"round {r + 1} of {args.rounds}: one thread, two threads, moving wall", flush=True)
         medians = variant_medians(sitting.run(
@@ -215,6 +224,7 @@ def main():
         moving_wall.values.append(moving / settled)
 
     host_gaps.append(host_gaps_line(sitting.run([HOST_GAPS, "--seconds", "2"])))
+    round_trips.append(round_trip(sitting.run([CORE_TO_CORE])))
 
     if args.lammps:
         print("LAMMPS comparison", flush=True)
@@ -259,7 +269,9 @@ def main():
     lines += ["", "| figure (no target) | median | range (each round) |", "| --- | --- | --- |"]
     lines += [f.row() for f in (ceiling, ceiling_quiet, share_of_ceiling, share_of_ceiling_quiet)]
     lines += ["", f"Time the machine took from the cores (host-gaps-benchmark, 2 s, gaps over 20 us), before the "
-              f"rounds: {host_gaps[0]}; after them: {host_gaps[1]}."]
+              f"rounds: {host_gaps[0]}; after them: {host_gaps[1]}.",
+              "", f"A cache line's round trip between the two cores (core-to-core-benchmark), before the rounds: "
+              f"{round_trips[0]}; after them: {round_trips[1]}."]
     table = "\n".join(lines) + "\n"
     print()
     print(table)
