@@ -11,15 +11,17 @@ with time.quiet_stretches=true and =false, one after the other, so that a slow m
 machine falls on both; the table gives each variant's median rate and range over the rounds
 (particle-timesteps per second of the whole command, loading the bed included) and the median of
 the rounds' ratios stretches / single steps. The two variants' CSV files must be the same bytes
-(exit code 1 if not). Needs the release build. Without --bed, the first run pours and settles the
-bed (the main job's filling, about 40 s on the AMD machine) in build/driver-stretches/ and later
-runs reuse it. The time loop's stretches are described in Documentation/Architecture.md, "How a
+(exit code 1 if not, and for any other error, with a one-line message). Needs the release build.
+Without --bed, the first run pours and settles the main job's bed (its filling, about 50 s on the
+AMD machine) in build/driver-stretches/ and later runs reuse it; the grains and the bed's width
+are read from what the driver prints on loading it. The time loop's stretches are described in Documentation/Architecture.md, "How a
 run flows"; the figures are in Documentation/Performance.md.
 """
 
 import argparse
 import configparser
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -31,7 +33,8 @@ CONFIG = os.path.join(ROOT, "Drivers", "Janssen", "configs", "main-job.ini")
 
 
 def run_driver(output, settings):
-    """Runs the driver; returns its wall-clock seconds. Exits with code 2 if it fails."""
+    """Runs the driver; returns its wall-clock seconds and what it printed. Ends the script with the
+    driver's error if it fails."""
     command = [DRIVER, "--config", CONFIG, "--output", output, "--set", "output.progress=false"]
     for setting in settings:
         command += ["--set", setting]
@@ -40,7 +43,15 @@ def run_driver(output, settings):
     seconds = time.perf_counter() - start
     if result.returncode != 0:
         sys.exit(f"error: {' '.join(command)} failed with exit code {result.returncode}:\n{result.stderr}")
-    return seconds
+    return seconds, result.stdout
+
+
+def loaded_bed(printed):
+    """The grains and the width of the bed the driver says it loaded."""
+    found = re.search(r"loaded settled bed '.*': (\d+) particles, W = (\S+) m", printed)
+    if not found:
+        sys.exit("error: the driver did not say which bed it loaded:\n" + printed)
+    return int(found.group(1)), float(found.group(2))
 
 
 def csv_rows(path):
@@ -63,8 +74,8 @@ def main():
         sys.exit(f"error: --threads '{arguments.threads}' is not a comma-separated list of integers")
     if not all(1 <= t <= 256 for t in thread_counts):
         sys.exit("error: --threads must be between 1 and 256")
-    if not (0.025 < arguments.end_width <= 0.125):
-        sys.exit("error: --end-width must be in (0.025, 0.125] m (the bed is 0.025 m wide)")
+    if not (0.0 < arguments.end_width <= 1.0):
+        sys.exit("error: --end-width must be in (0, 1] m, wider than the bed")
     if not os.access(DRIVER, os.X_OK):
         sys.exit(f"error: {DRIVER} is missing; build with cmake --preset release && "
                  "cmake --build --preset release")
@@ -78,12 +89,13 @@ def main():
         print("pouring and settling the main job's bed (once) ...", flush=True)
         run_driver(os.path.join(work, "bed"), ["wall.end_width=0.02501", "output.vtk_interval=0"])
 
-    # The stroke's steps: the wall's travel over its speed times the time step (main-job.ini's).
+    # The stroke's steps: the wall's travel over its speed times the time step (main-job.ini's),
+    # from the width of the bed the first run reports.
     config = configparser.ConfigParser()
     config.read(CONFIG)
     time_step = config.getfloat("species", "contact_time") * config.getfloat("time", "step_fraction",
                                                                             fallback=0.02)
-    steps = round((arguments.end_width - 0.025) / (config.getfloat("wall", "velocity") * time_step))
+    grains = steps = None
     rates = {}
     ratios = {t: [] for t in thread_counts}
     for round_index in range(arguments.rounds):
@@ -92,9 +104,16 @@ def main():
             seconds = {}
             for stretches in ("true", "false"):
                 output = os.path.join(work, f"threads{threads}-stretches-{stretches}")
-                seconds[stretches] = run_driver(output, [
+                seconds[stretches], printed = run_driver(output, [
                     f"fill.bed_file={bed}", f"wall.end_width={arguments.end_width}",
                     f"parallel.threads={threads}", f"time.quiet_stretches={stretches}"])
+                if steps is None:
+                    grains, width = loaded_bed(printed)
+                    if arguments.end_width <= width:
+                        sys.exit(f"error: --end-width {arguments.end_width} m is not wider than the bed "
+                                 f"({width} m)")
+                    steps = round((arguments.end_width - width) / (config.getfloat("wall", "velocity") *
+                                                                   time_step))
             rows = {s: csv_rows(os.path.join(work, f"threads{threads}-stretches-{s}", "main-job.csv"))
                     for s in ("true", "false")}
             if rows["true"] != rows["false"]:
@@ -102,11 +121,11 @@ def main():
                       "single steps", file=sys.stderr)
                 sys.exit(1)
             for stretches, value in seconds.items():
-                rates.setdefault((threads, stretches), []).append(3183 * steps / value)
+                rates.setdefault((threads, stretches), []).append(grains * steps / value)
             ratios[threads].append(seconds["false"] / seconds["true"])
 
     print(f"\nthe main job's stroke to W = {arguments.end_width} m from its settled bed: {steps} "
-          f"steps of 3183 grains, {arguments.rounds} rounds")
+          f"steps of {grains} grains, {arguments.rounds} rounds")
     print("| threads | quiet stretches [particle-timesteps/s] | single steps | stretches / single "
           "(median of the rounds' ratios, range) |")
     print("| ---: | ---: | ---: | ---: |")
