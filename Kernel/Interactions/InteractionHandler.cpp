@@ -2,6 +2,7 @@
 
 #include "Interactions/ContactBlocks.h"
 #include "Interactions/NumericalInstability.h"
+#include "Math/Headroom.h"
 #include "Parallel/WallClock.h"
 
 #include <algorithm>
@@ -251,6 +252,11 @@ void InteractionHandler::rebuildPairs(const ParticleHandler& particles, std::vec
         pairs_.rowStart[i + 1] = static_cast<std::uint32_t>(pairs_.partner.size());
         pairs_.owner.resize(pairs_.partner.size(), static_cast<std::uint32_t>(i));
     }
+    // push_back doubled the arrays' room as they grew; keep an eighth (Math/Headroom.h).
+    trimToHeadroom(pairs_.partner);
+    trimToHeadroom(pairs_.owner);
+    trimToHeadroom(pairs_.spring);
+    trimToHeadroom(pairs_.reducedMass);
 }
 
 void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const WallHandler& walls,
@@ -268,7 +274,39 @@ void InteractionHandler::rebuildWalls(const ParticleHandler& particles, const Wa
                     merger.take(static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(i)));
             }
         }
+        trimToHeadroom(list.particle);
+        trimToHeadroom(list.spring);
     }
+}
+
+namespace {
+template <class Vector>
+void countArray(InteractionHandler::ArrayBytes& bytes, const Vector& array) {
+    bytes.used += array.size() * sizeof(typename Vector::value_type);
+    bytes.held += array.capacity() * sizeof(typename Vector::value_type);
+}
+} // namespace
+
+InteractionHandler::ArrayBytes InteractionHandler::arrayBytes() const {
+    ArrayBytes bytes;
+    countArray(bytes, pairs_.rowStart);
+    countArray(bytes, pairs_.partner);
+    countArray(bytes, pairs_.owner);
+    countArray(bytes, pairs_.spring);
+    countArray(bytes, pairs_.reducedMass);
+    for (const WallCandidateList& list : wallLists_) {
+        countArray(bytes, list.particle);
+        countArray(bytes, list.spring);
+    }
+    countArray(bytes, positionAtBuild_);
+    countArray(bytes, pairForce_);
+    countArray(bytes, pairTouching_);
+    countArray(bytes, pairTorqueOnFirst_);
+    countArray(bytes, pairTorqueOnSecond_);
+    countArray(bytes, incomingStart_);
+    countArray(bytes, incomingPair_);
+    countArray(bytes, incomingRow_);
+    return bytes;
 }
 
 InteractionHandler::PairLoopTiming InteractionHandler::startPairLoop() {

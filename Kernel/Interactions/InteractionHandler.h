@@ -186,6 +186,17 @@ public:
     /// measure only where the bound alone would make the lists stale.
     std::size_t displacementMeasurements() const { return displacementMeasurements_; }
 
+    /// Bytes of the arrays the handler keeps from one rebuild to the next.
+    struct ArrayBytes {
+        std::size_t used = 0; ///< by their elements
+        std::size_t held = 0; ///< by their capacity
+    };
+    /// The per-pair and per-particle arrays kept between steps: the pair and wall lists with their
+    /// springs, the positions at the last build, and on two threads and more the per-pair buffers
+    /// and the transposed pair index. Rebuilt arrays hold at most an eighth more than they use
+    /// (Math/Headroom.h).
+    ArrayBytes arrayBytes() const;
+
     /// What the time loop does between two steps of moveAndComputeForcesForSteps, on the calling
     /// thread: `finishStep` after a step's forces (the walls' second half kick; their forces are
     /// set), then `startStep` before the next step's move (the walls' first half kick and drift,

@@ -52,6 +52,7 @@
 #include "Interactions/InteractionHandler.h"
 #include "Interactions/NumericalInstability.h"
 #include "Math/FloatingPoint.h"
+#include "Math/Headroom.h"
 #include "Parallel/WallClock.h"
 
 #include <algorithm>
@@ -70,8 +71,8 @@ void InteractionHandler::buildIncomingIndex(std::size_t particleCount) {
     for (std::size_t p = 0; p < particleCount; ++p) {
         incomingStart_[p + 1] += incomingStart_[p];
     }
-    incomingPair_.resize(pairs_.partner.size());
-    incomingRow_.resize(pairs_.partner.size());
+    resizeDiscardingContents(incomingPair_, pairs_.partner.size());
+    resizeDiscardingContents(incomingRow_, pairs_.partner.size());
     std::vector<std::uint32_t> fill(incomingStart_.begin(), incomingStart_.end() - 1);
     for (std::size_t i = 0; i + 1 < pairs_.rowStart.size(); ++i) {
         for (std::uint32_t e = pairs_.rowStart[i]; e < pairs_.rowStart[i + 1]; ++e) {
@@ -87,11 +88,12 @@ void InteractionHandler::prepareParallelBuffers(const ParticleHandler& particles
     if (incomingStart_.size() != particles.size() + 1) {
         buildIncomingIndex(particles.size());
     }
-    pairForce_.resize(pairs_.size());
-    pairTouching_.resize(pairs_.size());
+    // Rewritten for the crossing pairs in each pass before they are read (Math/Headroom.h).
+    resizeDiscardingContents(pairForce_, pairs_.size());
+    resizeDiscardingContents(pairTouching_, pairs_.size());
     if (friction) {
-        pairTorqueOnFirst_.resize(pairs_.size());
-        pairTorqueOnSecond_.resize(pairs_.size());
+        resizeDiscardingContents(pairTorqueOnFirst_, pairs_.size());
+        resizeDiscardingContents(pairTorqueOnSecond_, pairs_.size());
     }
     wallSums_.resize(walls.size());
     for (WallBlockSums& sums : wallSums_) {
