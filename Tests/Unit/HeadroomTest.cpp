@@ -3,8 +3,7 @@
 // instead of 878 after a rebuild that added a few pairs.
 
 #include "Math/Headroom.h"
-#include "DPMBase.h"
-#include "Particles/RandomInsertion.h"
+#include "PourScene.h"
 
 #include <gtest/gtest.h>
 
@@ -50,38 +49,9 @@ TEST(Headroom, TrimmingKeepsTheContentsAndAnEighthOfSpareRoom) {
     EXPECT_EQ(array.data(), trimmed);
 }
 
-namespace {
-
-/// Grains poured into a box: the lists grow at almost every rebuild as the grains pack.
-class PackingPour : public DPMBase {
-public:
-    explicit PackingPour(unsigned threads) { interactions().setThreadCount(threads); }
-    void setupInitialConditions() override {
-        LinearViscoelasticFrictionLaw::Parameters law;
-        law.contactTime = 1e-3;
-        law.restitution = 0.5;
-        law.slidingFriction = 0.5;
-        const auto grain = species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
-        const auto wall = species().add({"wall", 0.0, LinearViscoelasticFrictionLaw(law)});
-        species().setPairLaw(grain, wall, LinearViscoelasticFrictionLaw(law));
-        walls().emplace<InfiniteWall>("base", wall, Vec3(0, 0, -1), Vec3(0, 0, 0));
-        walls().emplace<InfiniteWall>("x0", wall, Vec3(-1, 0, 0), Vec3(0, 0, 0));
-        walls().emplace<InfiniteWall>("x1", wall, Vec3(1, 0, 0), Vec3(0.03, 0, 0));
-        walls().emplace<InfiniteWall>("y0", wall, Vec3(0, -1, 0), Vec3(0, 0, 0));
-        walls().emplace<InfiniteWall>("y1", wall, Vec3(0, 1, 0), Vec3(0, 0.03, 0));
-        RandomInsertionSettings insertion;
-        insertion.count = 400;
-        insertion.species = grain;
-        random() = RandomGenerator(3);
-        insertRandomSpheres(particles(), {Vec3(0, 0, 0), Vec3(0.03, 0.03, 0.12)}, insertion, random());
-    }
-};
-
-} // namespace
-
 TEST(Headroom, TheListsAndTwoThreadBuffersHoldAtMostAnEighthMoreThanTheyUse) {
     for (unsigned threads : {1u, 2u}) {
-        PackingPour pour(threads);
+        Pour pour(threads, 0, true, false); // the lists grow at almost every rebuild as it packs
         std::size_t checkedRebuilds = 0;
         std::size_t grownRebuilds = 0;
         std::size_t lastRebuild = 0;

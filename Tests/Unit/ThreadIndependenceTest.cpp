@@ -8,6 +8,7 @@
 #include "DPMBase.h"
 #include "Interactions/NumericalInstability.h"
 #include "Particles/RandomInsertion.h"
+#include "PourScene.h"
 #include "Walls/FreeWall.h"
 
 #include <gtest/gtest.h>
@@ -20,43 +21,6 @@
 using namespace janssen;
 
 namespace {
-
-class Pour : public DPMBase {
-public:
-    explicit Pour(unsigned threads, std::uint64_t sortInterval = 0, bool friction = true,
-                  bool movingWall = true)
-        : friction_(friction), movingWall_(movingWall) {
-        interactions().setThreadCount(threads);
-        setSortInterval(sortInterval);
-    }
-    void setupInitialConditions() override {
-        LinearViscoelasticFrictionLaw::Parameters law;
-        law.contactTime = 1e-3;
-        law.restitution = 0.5;
-        law.slidingFriction = friction_ ? 0.5 : 0.0;
-        const auto grain = species().add({"grain", 2500.0, LinearViscoelasticFrictionLaw(law)});
-        law.slidingFriction = friction_ ? 0.3 : 0.0;
-        const auto wall = species().add({"wall", 0.0, LinearViscoelasticFrictionLaw(law)});
-        species().setPairLaw(grain, wall, LinearViscoelasticFrictionLaw(law));
-        walls().emplace<InfiniteWall>("base", wall, Vec3(0, 0, -1), Vec3(0, 0, 0));
-        walls().emplace<InfiniteWall>("x0", wall, Vec3(-1, 0, 0), Vec3(0, 0, 0));
-        InfiniteWall& x1 = walls().emplace<InfiniteWall>("x1", wall, Vec3(1, 0, 0), Vec3(0.03, 0, 0));
-        if (movingWall_) {
-            x1.setConstantVelocity(Vec3(0.05, 0, 0));
-        }
-        walls().emplace<InfiniteWall>("y0", wall, Vec3(0, -1, 0), Vec3(0, 0, 0));
-        walls().emplace<InfiniteWall>("y1", wall, Vec3(0, 1, 0), Vec3(0, 0.03, 0));
-        RandomInsertionSettings insertion;
-        insertion.count = 400;
-        insertion.species = grain;
-        random() = RandomGenerator(3);
-        insertRandomSpheres(particles(), {Vec3(0, 0, 0), Vec3(0.03, 0.03, 0.12)}, insertion, random());
-    }
-
-private:
-    bool friction_;
-    bool movingWall_;
-};
 
 /// Pour with a free wall at y = 0.025, inside the fixed one at 0.03: the grains push it, so its
 /// kick reads the force on it after every step.
