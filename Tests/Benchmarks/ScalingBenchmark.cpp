@@ -11,7 +11,20 @@
 /// shows 0 or too little); the heap in use counts every byte allocated for the case, whether its
 /// pages were touched or not (an upper bound for the heap's part of the resident set).
 ///
+/// A tiled bed is not at rest at first: a grain and its mirror image cannot slide against each
+/// other (their contact points move alike), so a seam is a frictionless wall where the paper's
+/// bed had a frictional one, and the grains that the removed wall's friction held (the Janssen
+/// effect) slump. Two copies lose contacts from 2.0 to 1.3 per particle within 0.02 s, their
+/// kinetic energy rises a hundredfold, and they are at rest again after some 0.1-0.2 s (1e-8 and
+/// 1.3e-9 J per particle, against 2e-9 for the paper's bed; PerformanceLog.md, sixteenth session).
+/// `--settle S` times each size S seconds of simulated time after its tiling: the first run
+/// settles it (quiet steps on `--settle-threads`, which do not change the bits) and writes it as
+/// a restart file to the folder of `--settled-beds` (default: the folder of --bed), and later runs
+/// read it; a file made from another bed or for another time is made again. Without it the beds
+/// are timed `--warmup` steps after the tiling, in their slump.
+///
 ///     scaling-benchmark --bed settled-bed-N3183-tc0.0001.restart [--copies 1,10,100,316] [--threads 1]
+///     [--settle S] [--settled-beds DIR] [--settle-threads 2]
 ///     [--sort-interval N] [--interleave] [--layout tiled|separate|separate-same]
 ///     [--pair-loop automatic|rows|branch-free] [--stepping quiet|unpaired|single]
 ///     [--paired-skin-fraction f] [--balancer-window N]
@@ -52,10 +65,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -109,8 +125,10 @@ class TiledBed : public DPMBase {
 public:
     /// `symmetry` (0-7) turns the bed about its box's axis by symmetry % 4 quarter turns, then
     /// mirrors it (x -> -x) if symmetry >= 4, before it is copied.
+    /// `withGrains` false: the box, species and walls only (a settled bed's restart file then
+    /// supplies the grains, applyRestart).
     TiledBed(const RestartData& bed, std::size_t copies, std::size_t keepLowest, unsigned threads,
-             unsigned symmetry = 0) {
+             unsigned symmetry = 0, bool withGrains = true) {
         LinearViscoelasticFrictionLaw::Parameters law;
         law.contactTime = 1e-4;
         law.restitution = 0.8;
@@ -125,6 +143,11 @@ public:
         walls().emplace<InfiniteWall>("x1", wall, Vec3(1, 0, 0), Vec3(width, 0, 0));
         walls().emplace<InfiniteWall>("y0", wall, Vec3(0, -1, 0), Vec3(0, 0, 0));
         walls().emplace<InfiniteWall>("y1", wall, Vec3(0, 1, 0), Vec3(0, w, 0));
+        interactions().setThreadCount(threads);
+        setTimeStepFraction(1.0 / 50.0);
+        if (!withGrains) {
+            return;
+        }
 
         std::vector<std::size_t> order(bed.particles.size());
         std::iota(order.begin(), order.end(), 0);
@@ -159,8 +182,6 @@ public:
                 particles().add(x, bed.particles.radius[i], glass, 2500.0, v, omega);
             }
         }
-        interactions().setThreadCount(threads);
-        setTimeStepFraction(1.0 / 50.0);
     }
 };
 
@@ -210,19 +231,88 @@ struct BedSettings {
     unsigned balancerWindow = ThreadRangeBalancer::defaultWindow;
 };
 
-/// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), renumbers it if asked and
-/// runs the untimed warm-up steps.
+/// The tiled beds, settled after tiling (see the file comment): how long, where they are kept,
+/// and on how many threads a missing one is settled.
+struct SettledBeds {
+    double seconds = 0.0; ///< simulated time of settling after the tiling; 0: time the beds as tiled
+    std::string folder;   ///< where the settled beds' restart files are read and written
+    unsigned threads = 2; ///< threads that settle a missing bed (the bits do not depend on them)
+    std::string source;   ///< the restart file of the bed that is tiled
+};
+
+/// What a settled bed's restart file records of how it was made: a file that says otherwise is
+/// made again.
+std::string settledBedRecipe(const SettledBeds& settled, const RestartData& bed, std::size_t copies) {
+    std::ostringstream recipe;
+    recipe << "# scaling-benchmark: a tiled bed settled after tiling\n"
+           << "source = " << std::filesystem::weakly_canonical(settled.source).string() << "\n"
+           << "source_particles = " << bed.particles.size() << "\nsource_step = " << bed.step
+           << "\ncopies = " << copies << "\nsettle_seconds = " << settled.seconds << "\n";
+    return recipe.str();
+}
+
+std::string settledBedPath(const SettledBeds& settled, std::size_t copies) {
+    std::ostringstream name;
+    name << "scaling-bed-";
+    if (copies == 0) {
+        name << "lowest1000";
+    } else {
+        name << "x" << copies;
+    }
+    name << "-settled" << settled.seconds << "s.restart";
+    return (std::filesystem::path(settled.folder) / name.str()).string();
+}
+
+/// The restart state of size `copies` settled for settled.seconds after the tiling: read from
+/// its file if that was made the same way, else tiled, settled (quiet steps) and written first.
+RestartData settledBed(const RestartData& bed, std::size_t copies, const SettledBeds& settled) {
+    const std::string path = settledBedPath(settled, copies);
+    const std::string recipe = settledBedRecipe(settled, bed, copies);
+    if (std::filesystem::exists(path)) {
+        RestartData stored = readRestartFile(path);
+        if (stored.config == recipe) {
+            return stored;
+        }
+        std::fprintf(stderr,
+                     "settled bed %s was made from another bed or for another time: making it again\n",
+                     path.c_str());
+    }
+    TiledBed tiled(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, settled.threads);
+    tiled.initialize();
+    const auto steps = static_cast<std::uint64_t>(std::llround(settled.seconds / tiled.timeStepSize()));
+    std::fprintf(stderr, "settling %zu grains for %g s (%llu steps) on %u threads into %s\n",
+                 tiled.particles().size(), settled.seconds, static_cast<unsigned long long>(steps),
+                 settled.threads, path.c_str());
+    const auto start = std::chrono::steady_clock::now();
+    tiled.quietTimeSteps(steps);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const ContactStatistics contacts = tiled.contactStatistics();
+    const double n = static_cast<double>(tiled.particles().size());
+    std::fprintf(stderr,
+                 "settled in %.0f s: %.3f contacts per particle, kinetic energy %.3g J per particle\n",
+                 seconds, static_cast<double>(contacts.particleContacts + contacts.wallContacts) / n,
+                 tiled.particles().kineticEnergy() / n);
+    writeRestartFile(path, tiled, recipe);
+    return readRestartFile(path);
+}
+
+/// Builds one bed of `copies` copies (0: the lowest 1000 grains of one), or takes its grains and
+/// springs from `settled` if given, renumbers it if asked and runs the untimed warm-up steps.
 std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies, const BedSettings& settings,
-                                     unsigned symmetry) {
+                                     unsigned symmetry, const RestartData* settled = nullptr) {
     auto tiled = std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0,
-                                            settings.threads, symmetry);
+                                            settings.threads, symmetry, settled == nullptr);
     tiled->interactions().setPairLoop(settings.pairLoop);
     tiled->interactions().setForceChunk(settings.forceChunk);
     tiled->interactions().setPairedSteps(settings.pairedSteps);
     tiled->interactions().setPairedStepsMargin(InteractionHandler::defaultPairedSpeedFactor,
                                                settings.pairedSkinFraction);
     tiled->interactions().setBalancerWindow(settings.balancerWindow);
-    tiled->initialize();
+    if (settled != nullptr) {
+        applyRestart(*settled, *tiled);
+    } else {
+        tiled->initialize();
+    }
     if (settings.sortInterval > 0) {
         tiled->setSortInterval(settings.sortInterval);
         tiled->interactions().sortParticlesByCell(tiled->particles());
@@ -233,11 +323,13 @@ std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies,
     return tiled;
 }
 
-/// Builds a size: one bed of `copies` copies, or (separate layouts) `copies` beds of one.
-SizeCase prepareSize(const RestartData& bed, std::size_t copies, const BedSettings& settings, Layout layout) {
+/// Builds a size: one bed of `copies` copies (its grains from `settled` if given), or (separate
+/// layouts) `copies` beds of one.
+SizeCase prepareSize(const RestartData& bed, std::size_t copies, const BedSettings& settings, Layout layout,
+                     const RestartData* settled = nullptr) {
     SizeCase size;
     if (layout == Layout::tiled || copies <= 1) {
-        size.beds.push_back(prepareBed(bed, copies, settings, 0));
+        size.beds.push_back(prepareBed(bed, copies, settings, 0, settled));
     } else {
         for (std::size_t k = 0; k < copies; ++k) {
             const unsigned symmetry = layout == Layout::separate ? static_cast<unsigned>(k % 8) : 0;
@@ -360,15 +452,22 @@ int main(int argc, char** argv) {
     std::string layoutName = "tiled";
     std::string pairLoopName = "automatic";
     std::string steppingName = "quiet";
+    SettledBeds settled;
     po::options_description options("scaling-benchmark options");
     options.add_options()("help", "show this help")("bed", po::value(&bedFile)->default_value(bedFile),
                                                     "settled bed written by settled-bed-benchmark")(
         "copies", po::value(&copiesText)->default_value(copiesText),
         "comma-separated numbers of bed copies; 0 = the lowest 1000 grains of one bed")(
         "steps", po::value(&steps)->default_value(steps), "time steps per timed repeat")(
-        "repeats", po::value(&repeats)->default_value(repeats),
-        "timed repeats per size")("warmup", po::value(&settings.warmup)->default_value(settings.warmup),
-                                  "untimed steps before timing (the seams settle)")(
+        "repeats", po::value(&repeats)->default_value(repeats), "timed repeats per size")(
+        "warmup", po::value(&settings.warmup)->default_value(settings.warmup), "untimed steps before timing")(
+        "settle", po::value(&settled.seconds)->default_value(settled.seconds),
+        "settle each tiled bed for this many simulated seconds after the tiling, once: the settled "
+        "beds are kept as restart files and read by later runs (0: time the beds as tiled)")(
+        "settled-beds", po::value(&settled.folder),
+        "folder of the settled beds' restart files (default: the folder of --bed)")(
+        "settle-threads", po::value(&settled.threads)->default_value(settled.threads),
+        "threads that settle a missing bed (the settled bed does not depend on them)")(
         "threads", po::value(&settings.threads)->default_value(settings.threads),
         "threads of the force loops")(
         "sort-interval", po::value(&settings.sortInterval)->default_value(settings.sortInterval),
@@ -408,7 +507,28 @@ int main(int argc, char** argv) {
             "--stepping", steppingName,
             {{"quiet", Stepping::quiet}, {"unpaired", Stepping::quiet}, {"single", Stepping::single}});
         settings.pairedSteps = steppingName != "unpaired";
+        if (!(settled.seconds >= 0.0) || !std::isfinite(settled.seconds)) {
+            throw std::invalid_argument("--settle must be a finite number of seconds >= 0, not " +
+                                        std::to_string(settled.seconds));
+        }
+        if (settled.seconds > 0.0 && layout != Layout::tiled) {
+            throw std::invalid_argument(
+                "--settle needs --layout tiled (the separate layouts are beds of one)");
+        }
+        if (settled.threads < 1) {
+            throw std::invalid_argument("--settle-threads must be at least 1");
+        }
+        settled.source = bedFile;
+        if (settled.folder.empty()) {
+            settled.folder = std::filesystem::path(bedFile).parent_path().string();
+        }
         const RestartData bed = readRestartFile(bedFile);
+        // A settled size's restart state, read (or made) before its memory is measured, so that
+        // the measurement counts the bed and not the file's copy of it.
+        auto settledState = [&](std::size_t copies) {
+            return settled.seconds > 0.0 ? std::make_unique<RestartData>(settledBed(bed, copies, settled))
+                                         : std::unique_ptr<RestartData>();
+        };
         // Columns seven to twelve tell how much of the bed is at rest and what the force loop
         // walks: contacts per particle (pair and wall contacts after the timed steps), the mean
         // kinetic energy per particle, the neighbour-list pairs per particle, the list rebuilds
@@ -420,10 +540,12 @@ int main(int argc, char** argv) {
         const std::vector<std::size_t> sizes = parseCommaList(copiesText);
         if (!interleave) {
             for (std::size_t copies : sizes) {
+                std::unique_ptr<RestartData> state = settledState(copies);
                 const double memoryBefore = peakResidentBytes();
                 const double heapBefore = heapInUseBytes();
-                SizeCase size = prepareSize(bed, copies, settings, layout);
+                SizeCase size = prepareSize(bed, copies, settings, layout, state.get());
                 size.heapBytesPerParticle = (heapInUseBytes() - heapBefore) / size.n;
+                state.reset();
                 for (std::size_t r = 0; r < repeats; ++r) {
                     timeRepeat(size, steps, stepping);
                 }
@@ -436,9 +558,10 @@ int main(int argc, char** argv) {
         }
         std::vector<SizeCase> all;
         for (std::size_t copies : sizes) {
+            std::unique_ptr<RestartData> state = settledState(copies);
             const double memoryBefore = peakResidentBytes();
             const double heapBefore = heapInUseBytes();
-            all.push_back(prepareSize(bed, copies, settings, layout));
+            all.push_back(prepareSize(bed, copies, settings, layout, state.get()));
             all.back().heapBytesPerParticle = (heapInUseBytes() - heapBefore) / all.back().n;
             all.back().bytesPerParticle = std::max(0.0, peakResidentBytes() - memoryBefore) / all.back().n;
         }

@@ -22,8 +22,13 @@ threads give against them: what two cores give with no split and no synchronisat
 a sitting whose cores slow each other down from a kernel that waits.
 --lammps adds the LAMMPS comparison (Tests/Benchmarks/lammps; installs Debian's lammps if missing;
 about 3 minutes); --scaling adds the scaling benchmark from 1e3 to 1e6 grains on one and two
-threads (flat cost and memory; about 3 minutes, 1.2 GB). Exit code 1 if a target is missed in
-the median of its rounds, 2 on bad usage or a failed benchmark.
+threads (flat cost and memory; about 3 minutes, 1.2 GB). Its wide beds are copies of the paper's
+bed side by side, which lose the removed side walls' friction at the seams and slump for some
+0.1 s of simulated time before they come to rest again; so they are timed --settle seconds (0.1)
+after the tiling. The first run settles them (about 45 minutes on two threads; the restart
+files, 0.3 GB, stay in the work folder for later runs); --settle 0 times them as tiled, in their
+slump. Exit code 1 if a target is missed in the median of its rounds, 2 on bad usage or a failed
+benchmark.
 """
 
 import argparse
@@ -158,9 +163,14 @@ def main():
     parser.add_argument("--rounds", type=int, default=4, help="rounds per target (default 4)")
     parser.add_argument("--lammps", action="store_true", help="also compare with LAMMPS")
     parser.add_argument("--scaling", action="store_true", help="also run the scaling benchmark (1e3-1e6 grains)")
+    parser.add_argument("--settle", type=float, default=0.1,
+                        help="simulated seconds the scaling benchmark's tiled beds settle before they are timed "
+                        "(made once, kept in the work folder; 0: timed as tiled)")
     args = parser.parse_args()
     if args.rounds < 1:
         parser.error("--rounds must be at least 1")
+    if not args.settle >= 0:
+        parser.error("--settle must be a number of seconds >= 0")
     for binary in (SETTLED, SCALING, HOST_GAPS, CORE_TO_CORE):
         if not os.access(binary, os.X_OK):
             sys.exit(f"error: {binary} not found; build first: cmake --preset release && cmake --build --preset release")
@@ -196,6 +206,13 @@ def main():
     # The first run settles the bed if the folder has none yet.
     print(f"measuring in {work} (log: {sitting.log.name})", flush=True)
     sitting.run([SETTLED, "--steps", "10", "--repeats", "1"])
+    if args.scaling and args.settle > 0:
+        # The settled wide beds, made here on both cores if missing (the timed runs pin one thread
+        # to core 0, where two settling threads would share it).
+        print(f"settled wide beds ({args.settle:g} s after the tiling; made once, about 45 minutes; "
+              "later runs read them)", flush=True)
+        sitting.run([SCALING, "--copies", SCALING_SIZES, "--steps", "1", "--repeats", "1", "--warmup", "0",
+                     "--settle", f"{args.settle:g}", "--settle-threads", "2"])
 
     host_gaps = [host_gaps_line(sitting.run([HOST_GAPS, "--seconds", "2"]))]
     round_trips = [round_trip(sitting.run([CORE_TO_CORE]))]
@@ -238,7 +255,8 @@ def main():
             # each size's cost against its round's median, and of three rounds two noisy ones
             # decided it (PerformanceLog.md, tenth session, run 7).
             output = sitting.run([SCALING, "--copies", SCALING_SIZES, "--steps", "100", "--repeats", "5",
-                                  "--sort-interval", "100000", "--interleave", "--threads", str(threads)],
+                                  "--sort-interval", "100000", "--interleave", "--threads", str(threads),
+                                  "--settle", f"{args.settle:g}"],
                                  pin_core=0 if threads == 1 else None)
             flatness, bytes_per_particle = scaling_figures(output)
             flat[threads].values = [flatness]
