@@ -189,7 +189,9 @@ def main():
     two_threads_quiet = Target("two threads / one, quiet steps", 1.7)
     moving_wall = Target("moving wall / settled bed (within 20 %)", 0.8)
     lammps = Target("JanssenDPM / LAMMPS, one core", 2.0)
-    flat = {t: Target(f"flat cost, {t} thread{'s' if t > 1 else ''}: largest / smallest", 1.3, at_least=False)
+    beds = f"beds settled {args.settle:g} s after the tiling" if args.settle > 0 else "beds as tiled"
+    flat = {t: Target(f"flat cost, {t} thread{'s' if t > 1 else ''}: largest / smallest ({beds})", 1.3,
+                      at_least=False)
             for t in (1, 2)}
     # What two cores give with no split and no synchronisation: two copies of the bed at once, one
     # thread and one core each, against one thread. Two threads cannot beat it by much (each copy
