@@ -56,6 +56,7 @@
 #include "BenchmarkOptions.h"
 #include "CommaList.h"
 
+#include <boost/crc.hpp>
 #include <boost/program_options.hpp>
 
 #include <sys/resource.h>
@@ -237,17 +238,23 @@ struct SettledBeds {
     double seconds = 0.0; ///< simulated time of settling after the tiling; 0: time the beds as tiled
     std::string folder;   ///< where the settled beds' restart files are read and written
     unsigned threads = 2; ///< threads that settle a missing bed (the bits do not depend on them)
-    std::string source;   ///< the restart file of the bed that is tiled
 };
 
-/// What a settled bed's restart file records of how it was made: a file that says otherwise is
-/// made again.
+/// What a settled bed's restart file records of how it was made: the source bed (its size, step
+/// and a checksum of its grains' positions and velocities, so that a bed poured again, or moved,
+/// is recognised by what it holds), the copies and the time. A file that says otherwise is made
+/// again.
 std::string settledBedRecipe(const SettledBeds& settled, const RestartData& bed, std::size_t copies) {
+    boost::crc_32_type grains;
+    const ParticleHandler& source = bed.particles;
+    grains.process_bytes(source.position.data(), source.position.size() * sizeof(Vec3));
+    grains.process_bytes(source.velocity.data(), source.velocity.size() * sizeof(Vec3));
+    grains.process_bytes(source.angularVelocity.data(), source.angularVelocity.size() * sizeof(Vec3));
     std::ostringstream recipe;
     recipe << "# scaling-benchmark: a tiled bed settled after tiling\n"
-           << "source = " << std::filesystem::weakly_canonical(settled.source).string() << "\n"
-           << "source_particles = " << bed.particles.size() << "\nsource_step = " << bed.step
-           << "\ncopies = " << copies << "\nsettle_seconds = " << settled.seconds << "\n";
+           << "source_particles = " << source.size() << "\nsource_step = " << bed.step
+           << "\nsource_grains_crc32 = " << grains.checksum() << "\ncopies = " << copies
+           << "\nsettle_seconds = " << settled.seconds << "\n";
     return recipe.str();
 }
 
@@ -518,7 +525,6 @@ int main(int argc, char** argv) {
         if (settled.threads < 1) {
             throw std::invalid_argument("--settle-threads must be at least 1");
         }
-        settled.source = bedFile;
         if (settled.folder.empty()) {
             settled.folder = std::filesystem::path(bedFile).parent_path().string();
         }
