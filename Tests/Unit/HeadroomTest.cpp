@@ -63,8 +63,8 @@ TEST(Headroom, TheListsAndTwoThreadBuffersHoldAtMostAnEighthMoreThanTheyUse) {
             }
             lastRebuild = pour.interactions().rebuildCount();
             const InteractionHandler::ArrayBytes bytes = pour.interactions().arrayBytes();
-            // An eighth of each array, and a cache line per array for CacheLineArray's alignment.
-            EXPECT_LE(bytes.held, capacityWithHeadroom(bytes.used) + 64 * 20)
+            // An eighth of spare room in each array, so at most an eighth over all of them.
+            EXPECT_LE(bytes.held, capacityWithHeadroom(bytes.used))
                 << threads << " threads, rebuild " << lastRebuild << ": " << bytes.used << " bytes used";
             ++checkedRebuilds;
             const std::size_t pairs = pour.interactions().pairList().size();
