@@ -148,7 +148,15 @@ public:
         }
         return sum;
     }
-    double mass() const { return particles().totalMass(); }
+    /// The grains' total mass M [kg]. No grain is added or removed once the run steps, so it is
+    /// summed at the first call (after a --restart has put its grains in), not at every step that
+    /// reads the apparent_mass_over_mass column.
+    double mass() const {
+        if (!mass_) {
+            mass_ = particles().totalMass();
+        }
+        return *mass_;
+    }
     double weight() const { return mass() * gravity().norm(); }
     /// The apparent mass F_base / g that a balance under the base would show [kg].
     double apparentMass() const { return baseForce() / gravity().norm(); }
@@ -228,7 +236,7 @@ private:
 
     void addCsvColumns() {
         // Every row of <name>.csv is an average over output.csv_interval (the time column is its middle).
-        // These read the walls and the driver's own numbers (and the grains' masses), never where
+        // These read the walls and the driver's own numbers (the bed's mass among them), never where
         // a grain is or how fast it moves, so they may be read between the steps of a quiet stretch.
         constexpr Sampling wallsOnly = Sampling::EveryStepWalls;
         csv().addColumn(
@@ -289,6 +297,7 @@ private:
     double width_ = 0.0;
     double diameter_ = 0.0;
     double pourTop_ = 0.0;
+    mutable std::optional<double> mass_; ///< see mass()
     SpeciesIndex grains_ = 0;
     InfiniteWall* base_ = nullptr;
     std::array<InfiniteWall*, 4> sideWalls_{};
