@@ -574,7 +574,7 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
             const double radiusSum = row.radius + radius[j];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
-                    spring[e].setZero(); // an open contact forgets
+                    forgetSpring(spring[e]); // an open contact forgets
                 }
                 continue;
             }
@@ -663,7 +663,7 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
             const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
             if (overlap <= 0.0) {
                 if constexpr (Friction) {
-                    list.spring[k].setZero();
+                    forgetSpring(list.spring[k]);
                 }
                 continue;
             }

@@ -441,7 +441,7 @@ void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const Sp
             pairTouching[e] = touching ? 1 : 0;
             if (!touching) {
                 if constexpr (Friction) {
-                    spring[e].setZero();
+                    forgetSpring(spring[e]);
                 }
                 continue;
             }
@@ -579,7 +579,7 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
             const double radiusSum = row.radius + radius[j];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
-                    spring[e].setZero();
+                    forgetSpring(spring[e]);
                 }
                 continue;
             }

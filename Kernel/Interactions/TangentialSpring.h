@@ -5,9 +5,25 @@
 
 #include "Math/Vec3.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace janssen {
+
+/// True unless every bit of the spring is zero (a spring that is +0 in all three components).
+inline bool springIsSet(const Vec3& spring) {
+    return (std::bit_cast<std::uint64_t>(spring.x()) | std::bit_cast<std::uint64_t>(spring.y()) |
+            std::bit_cast<std::uint64_t>(spring.z())) != 0;
+}
+
+/// Zeroes the spring of a contact that is open. Most open contacts were open in the last step too,
+/// and their springs are zero already; those are only read, so their cache lines stay clean.
+inline void forgetSpring(Vec3& spring) {
+    if (springIsSet(spring)) {
+        spring.setZero();
+    }
+}
 
 /// Returns the tangential force f_t = -kt xi - gamma_t v_t, limited to |f_t| <= coulombLimit, and
 /// advances the spring xi by one step.

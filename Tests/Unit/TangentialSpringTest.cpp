@@ -1,7 +1,7 @@
 // The tangential spring xi of a frictional contact (paper Eq. 4 with the Coulomb limit):
 //  - it persists from step to step and across rebuilds of the contact lists: a rebuild hands it on
 //    bit for bit, so a run with extra rebuilds is identical to one without;
-//  - it is zero once the contact opens;
+//  - it is zero once the contact opens, every bit of it (forgetSpring);
 //  - it stays in the tangent plane of a contact whose normal turns;
 //  - while the contact slides, the tangential force is exactly mu |f_n|.
 
@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <numbers>
@@ -144,6 +146,22 @@ TEST(TangentialSpring, PairSpringPersistsAcrossRebuildsAndClearsOnOpening) {
             return (p.position[0] - p.position[1]).norm() < p.radius[0] + p.radius[1];
         },
         [](const DPMBase& sim) { return inPairList(sim, 0, 1); });
+}
+
+TEST(TangentialSpring, AnOpenContactsSpringEndsAsPositiveZeroInEveryBit) {
+    // forgetSpring writes only to springs that are not zero already, to keep their cache lines
+    // clean; a -0 component counts as set, so the bits are those of setZero() in every case.
+    auto bits = [](const Vec3& v) {
+        return std::bit_cast<std::uint64_t>(v.x()) | std::bit_cast<std::uint64_t>(v.y()) |
+               std::bit_cast<std::uint64_t>(v.z());
+    };
+    for (const Vec3& stored : {Vec3(0.0, 0.0, 0.0), Vec3(-0.0, 0.0, 0.0), Vec3(0.0, 0.0, -0.0),
+                               Vec3(1e-300, 0.0, 0.0), Vec3(2e-5, -3e-6, 4e-7)}) {
+        Vec3 spring = stored;
+        forgetSpring(spring);
+        EXPECT_EQ(bits(spring), 0u) << "stored " << stored.transpose();
+        EXPECT_EQ(springIsSet(stored), bits(stored) != 0u);
+    }
 }
 
 TEST(TangentialSpring, WallSpringPersistsAcrossRebuildsAndClearsOnOpening) {
