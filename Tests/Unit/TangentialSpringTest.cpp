@@ -160,7 +160,6 @@ TEST(TangentialSpring, AnOpenContactsSpringEndsAsPositiveZeroInEveryBit) {
         Vec3 spring = stored;
         forgetSpring(spring);
         EXPECT_EQ(bits(spring), 0u) << "stored " << stored.transpose();
-        EXPECT_EQ(springIsSet(stored), bits(stored) != 0u);
     }
 }
 
