@@ -232,6 +232,13 @@ struct BedSettings {
     unsigned balancerWindow = ThreadRangeBalancer::defaultWindow;
 };
 
+/// The bed of size `copies`: that many copies side by side, or for 0 the lowest 1000 grains of one.
+std::unique_ptr<TiledBed> bedOfSize(const RestartData& bed, std::size_t copies, unsigned threads,
+                                    unsigned symmetry = 0, bool withGrains = true) {
+    return std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, threads,
+                                      symmetry, withGrains);
+}
+
 /// The tiled beds, settled after tiling (see the file comment): how long, where they are kept,
 /// and on how many threads a missing one is settled.
 struct SettledBeds {
@@ -284,7 +291,8 @@ RestartData settledBed(const RestartData& bed, std::size_t copies, const Settled
                      "settled bed %s was made from another bed or for another time: making it again\n",
                      path.c_str());
     }
-    TiledBed tiled(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0, settled.threads);
+    const std::unique_ptr<TiledBed> tiledBed = bedOfSize(bed, copies, settled.threads);
+    TiledBed& tiled = *tiledBed;
     tiled.initialize();
     const auto steps = static_cast<std::uint64_t>(std::llround(settled.seconds / tiled.timeStepSize()));
     std::fprintf(stderr, "settling %zu grains for %g s (%llu steps) on %u threads into %s\n",
@@ -307,8 +315,7 @@ RestartData settledBed(const RestartData& bed, std::size_t copies, const Settled
 /// springs from `settled` if given, renumbers it if asked and runs the untimed warm-up steps.
 std::unique_ptr<TiledBed> prepareBed(const RestartData& bed, std::size_t copies, const BedSettings& settings,
                                      unsigned symmetry, const RestartData* settled = nullptr) {
-    auto tiled = std::make_unique<TiledBed>(bed, std::max<std::size_t>(copies, 1), copies == 0 ? 1000 : 0,
-                                            settings.threads, symmetry, settled == nullptr);
+    auto tiled = bedOfSize(bed, copies, settings.threads, symmetry, settled == nullptr);
     tiled->interactions().setPairLoop(settings.pairLoop);
     tiled->interactions().setForceChunk(settings.forceChunk);
     tiled->interactions().setPairedSteps(settings.pairedSteps);
