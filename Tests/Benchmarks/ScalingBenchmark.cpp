@@ -449,7 +449,7 @@ void printFlatness(const std::vector<SizeCase>& all, std::size_t rounds) {
         highest = std::max(highest, value);
         std::printf("%10.0f %8.3f\n", all[k].n, value);
     }
-    std::printf("flatness: relative cost from %.3f to %.3f (largest / smallest %.2f)\n", lowest, highest,
+    std::printf("flatness: relative cost from %.3f to %.3f (largest / smallest %.3f)\n", lowest, highest,
                 highest / lowest);
 }
 
