@@ -7,7 +7,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -31,12 +33,16 @@ public:
     /// Announces that this thread's work of `pass` is done: everything it wrote before is visible
     /// to a thread that has waited for the pass.
     void raise(std::uint64_t pass) {
-        // seq_cst with a waiter's sleepers_ increment and its re-check of the pass: either the
-        // waiter sees the pass before it sleeps, or this sees the sleeper and wakes it (a system
-        // call, made only then).
-        pass_.store(pass, std::memory_order_seq_cst);
-        if (sleepers_.load(std::memory_order_seq_cst) > 0) {
-            pass_.notify_all();
+        // A release store, without the fence of a seq_cst one: on x86 that is an xchg, which
+        // waits until every earlier store of this thread is in its cache, and stores to lines
+        // the other core holds take a round trip between the cores each (with the cores far
+        // apart, 1.7 % of a two-thread step; PerformanceLog.md, eighteenth session). Without the
+        // fence the load of sleepers_ may pass the store, so a waiter that goes to sleep at that
+        // very moment may not be woken: its first sleep is therefore bounded (sleepUntil).
+        pass_.store(pass, std::memory_order_release);
+        if (sleepers_.load(std::memory_order_relaxed) > 0) {
+            std::lock_guard<std::mutex> lock(sleepMutex_);
+            wakeUp_.notify_all(); // a system call, made only for sleepers
         }
     }
 
@@ -64,11 +70,7 @@ public:
             }
             waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (waited > yieldSeconds || (sleepNow != nullptr && sleepNow->load(std::memory_order_relaxed))) {
-                sleepers_.fetch_add(1, std::memory_order_seq_cst);
-                for (std::uint64_t seen; (seen = pass_.load(std::memory_order_seq_cst)) < pass;) {
-                    pass_.wait(seen, std::memory_order_seq_cst);
-                }
-                sleepers_.fetch_sub(1, std::memory_order_seq_cst);
+                sleepUntil(pass);
                 return;
             }
         }
@@ -80,10 +82,31 @@ public:
     /// test machine, so a limit near that let two threads put each other to sleep every step
     /// (each woke the other late, which then waited long enough to sleep); measured at 50 us.
     static constexpr double yieldSeconds = 2e-3;
+    /// How long a waiter's first sleep lasts at most [s]: a raise that came just as it went to
+    /// sleep may not have seen it (raise), and the pass is then visible when this ends. Later
+    /// raises see the sleeper and wake it; the later sleeps are bounded too (laterSleepSeconds),
+    /// only so that no wait relies on that alone.
+    static constexpr double firstSleepSeconds = 1e-3;
+    static constexpr double laterSleepSeconds = 0.1; ///< see firstSleepSeconds
 
 private:
+    /// Sleeps until the pass is raised (see firstSleepSeconds).
+    void sleepUntil(std::uint64_t pass) const {
+        std::unique_lock<std::mutex> lock(sleepMutex_);
+        // An atomic read-modify-write, a full fence on x86: the re-check below cannot pass it.
+        sleepers_.fetch_add(1, std::memory_order_seq_cst);
+        double sleepSeconds = firstSleepSeconds;
+        while (pass_.load(std::memory_order_acquire) < pass) {
+            wakeUp_.wait_for(lock, std::chrono::duration<double>(sleepSeconds));
+            sleepSeconds = laterSleepSeconds;
+        }
+        sleepers_.fetch_sub(1, std::memory_order_relaxed);
+    }
+
     mutable std::atomic<std::uint64_t> pass_{0};
     mutable std::atomic<unsigned> sleepers_{0}; ///< threads asleep (or about to be) in waitFor
+    mutable std::mutex sleepMutex_;             ///< guards the sleepers' waits on wakeUp_
+    mutable std::condition_variable wakeUp_;    ///< what raise notifies, when anyone sleeps
 };
 
 } // namespace janssen
