@@ -36,7 +36,7 @@ public:
         // A release store, without the fence of a seq_cst one: on x86 that is an xchg, which
         // waits until every earlier store of this thread is in its cache, and stores to lines
         // the other core holds take a round trip between the cores each (with the cores far
-        // apart, 1.7 % of a two-thread step; PerformanceLog.md, eighteenth session). Without the
+        // apart, 2.4 % of a two-thread single step; PerformanceLog.md, eighteenth session). Without the
         // fence the load of sleepers_ may pass the store, so a waiter that goes to sleep at that
         // very moment may not be woken: its first sleep is therefore bounded (sleepUntil).
         pass_.store(pass, std::memory_order_release);
@@ -83,9 +83,9 @@ public:
     /// (each woke the other late, which then waited long enough to sleep); measured at 50 us.
     static constexpr double yieldSeconds = 2e-3;
     /// How long a waiter's first sleep lasts at most [s]: a raise that came just as it went to
-    /// sleep may not have seen it (raise), and the pass is then visible when this ends. Later
-    /// raises see the sleeper and wake it; the later sleeps are bounded too (laterSleepSeconds),
-    /// only so that no wait relies on that alone.
+    /// sleep may not have seen it (raise), and the pass is then visible when this ends. A later
+    /// raise sees the sleeper and wakes it; the later sleeps are bounded as well
+    /// (laterSleepSeconds), so that no wait depends on that alone.
     static constexpr double firstSleepSeconds = 1e-3;
     static constexpr double laterSleepSeconds = 0.1; ///< see firstSleepSeconds
 
