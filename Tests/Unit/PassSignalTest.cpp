@@ -31,7 +31,7 @@ TEST(PassSignal, ARaiseWakesASleeperWhereverItFallsAgainstItsGoingToSleep) {
     // first sleep wakes, after up to 1 ms (that is what the raise without a fence can leave to
     // it, rarely); a lost wake-up would keep it asleep for good. So: every waiter within 50 ms
     // (room for CTest's other tests on the cores), and few after more than 0.5 ms (with the
-    // notification removed from raise, 1973 of 2000 such trials took longer than that).
+    // notification removed from raise, 398 of these 400 trials took longer than that).
     const std::atomic<bool> sleepNow{true};
     constexpr int trials = 400;
     double longest = 0.0;
