@@ -13,9 +13,8 @@
 ///
 ///     core-to-core-benchmark [--round-trips 200000] [--repeats 5]
 
+#include "BenchmarkCores.h"
 #include "BenchmarkOptions.h"
-
-#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
@@ -34,26 +33,19 @@ struct alignas(64) Mailbox {
     std::atomic<std::uint64_t> value{0};
 };
 
-void pinTo(int core) {
-    cpu_set_t only;
-    CPU_ZERO(&only);
-    CPU_SET(core, &only);
-    sched_setaffinity(0, sizeof(only), &only);
-}
-
 /// The mean round trip [ns] of `roundTrips` passes between `first` and `second`.
 double timeRoundTrips(int first, int second, std::uint64_t roundTrips) {
     Mailbox there;
     Mailbox back;
     std::thread answerer([&] {
-        pinTo(second);
+        pinCallingThreadTo(second);
         for (std::uint64_t n = 1; n <= roundTrips; ++n) {
             while (there.value.load(std::memory_order_acquire) != n) {
             }
             back.value.store(n, std::memory_order_release);
         }
     });
-    pinTo(first);
+    pinCallingThreadTo(first);
     // Wait until the answerer runs on its core, so that its start is not timed.
     there.value.store(1, std::memory_order_release);
     while (back.value.load(std::memory_order_acquire) != 1) {
@@ -91,15 +83,7 @@ int main(int argc, char** argv) {
         std::cerr << "error: " << error.what() << "\n";
         return 2;
     }
-    cpu_set_t allowed;
-    CPU_ZERO(&allowed);
-    sched_getaffinity(0, sizeof(allowed), &allowed);
-    std::vector<int> cores;
-    for (int core = 0; core < CPU_SETSIZE && cores.size() < 2; ++core) {
-        if (CPU_ISSET(core, &allowed)) {
-            cores.push_back(core);
-        }
-    }
+    const std::vector<int> cores = allowedCores(2);
     if (cores.size() < 2) {
         std::cerr << "error: core-to-core-benchmark needs two allowed cores, the process has " << cores.size()
                   << "\n";

@@ -13,9 +13,8 @@
 ///
 ///     host-gaps-benchmark [--seconds 2] [--threshold-us 20]
 
+#include "BenchmarkCores.h"
 #include "BenchmarkOptions.h"
-
-#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -42,10 +41,7 @@ constexpr double windowSeconds = 0.01;
 
 /// Spins on `core` until `stop` and records the gaps between clock readings above `threshold`.
 void spinAndRecord(CoreGaps& result, Clock::time_point start, Clock::time_point stop, double threshold) {
-    cpu_set_t only;
-    CPU_ZERO(&only);
-    CPU_SET(result.core, &only);
-    sched_setaffinity(0, sizeof(only), &only);
+    pinCallingThreadTo(result.core);
     auto last = Clock::now();
     auto windowEnd =
         last + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(windowSeconds));
@@ -112,17 +108,13 @@ int main(int argc, char** argv) {
         return 2;
     }
 
-    cpu_set_t allowed;
-    CPU_ZERO(&allowed);
-    if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) {
+    std::vector<CoreGaps> cores;
+    for (int core : allowedCores(CPU_SETSIZE)) {
+        cores.emplace_back().core = core;
+    }
+    if (cores.empty()) {
         std::cerr << "error: cannot read the cores this process may use\n";
         return 2;
-    }
-    std::vector<CoreGaps> cores;
-    for (int core = 0; core < CPU_SETSIZE; ++core) {
-        if (CPU_ISSET(core, &allowed)) {
-            cores.emplace_back().core = core;
-        }
     }
     const auto start = Clock::now() + std::chrono::milliseconds(20); // the threads start first
     const auto stop =

@@ -40,12 +40,10 @@
 #include "Interactions/ContactKernels.h"
 #include "Particles/RandomInsertion.h"
 
+#include "BenchmarkCores.h"
 #include "BenchmarkOptions.h"
 
 #include <boost/program_options.hpp>
-
-#include <pthread.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -193,29 +191,6 @@ Variant parseVariant(const std::string& name) {
         start = end + 1;
     }
     return variant;
-}
-
-/// The first two cores this process may run on (fewer if it may run on fewer).
-std::vector<int> firstTwoCores() {
-    std::vector<int> cores;
-    cpu_set_t allowed;
-    CPU_ZERO(&allowed);
-    if (sched_getaffinity(0, sizeof(allowed), &allowed) == 0) {
-        for (int cpu = 0; cpu < CPU_SETSIZE && cores.size() < 2; ++cpu) {
-            if (CPU_ISSET(cpu, &allowed)) {
-                cores.push_back(cpu);
-            }
-        }
-    }
-    return cores;
-}
-
-/// Keeps the calling thread on one core (a `separate` variant's copies must not share one).
-void pinThisThreadTo(int core) {
-    cpu_set_t only;
-    CPU_ZERO(&only);
-    CPU_SET(core, &only);
-    pthread_setaffinity_np(pthread_self(), sizeof(only), &only);
 }
 
 /// The bed as a LAMMPS data file (atom_style sphere: id type diameter density x y z), so that
@@ -485,7 +460,7 @@ int main(int argc, char** argv) {
         bed.particles().size(), bed.timeStepSize(), bed.particles().kineticEnergy(), stats.particleContacts,
         stats.wallContacts, stats.maxRelativeOverlap, -bed.walls()[0].force().z() / weight, settings.threads);
     std::vector<Variant> variants;
-    const std::vector<int> separateCores = firstTwoCores(); // where a `separate` variant's copies run
+    const std::vector<int> separateCores = allowedCores(2); // where a `separate` variant's copies run
     try {
         std::stringstream list(settings.compare);
         for (std::string name; std::getline(list, name, ',');) {
@@ -630,7 +605,7 @@ int main(int argc, char** argv) {
                     steppers.emplace_back(
                         [&copyBed, &run, &settings, &failure = failures[copy], core = separateCores[copy]]() {
                             try {
-                                pinThisThreadTo(core);
+                                pinCallingThreadTo(core);
                                 stepWithoutOutput(copyBed, settings.steps, run.variant.quiet);
                             } catch (...) {
                                 failure = std::current_exception();

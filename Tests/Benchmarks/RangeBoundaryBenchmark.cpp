@@ -1,0 +1,227 @@
+/// \file RangeBoundaryBenchmark.cpp
+/// What a core pays at the start of its particle range when the core below it walks its own range
+/// up to the shared boundary, with no data shared at all: two threads, pinned to the process's
+/// first two allowed cores, take turns of one pass each over the two halves of a set of particle
+/// arrays (a kick: four Vec3 fields each added to from another four, which are then changed, as
+/// the kick and the move of a two-thread step do), meeting after every pass. Each thread's pass is
+/// timed in three parts: its range's first `--edge` particles, the middle, its last `--edge`; the
+/// median of each over the passes is printed per particle, and the upper range's extra: its first
+/// part against what its middle costs per particle.
+///
+/// The layouts: `adjacent` (the kernel's: the upper range starts where the lower ends, in the same
+/// arrays, both walked upwards), `gap` (the upper range `--gap` particles further on in memory),
+/// `away` (adjacent, the lower range walked downwards, so that both walks leave the boundary),
+/// `separate` (each thread its own arrays).
+///
+/// On the AMD EPYC machine of the nineteenth session, with its cores far apart (a cache line's
+/// round trip 590 ns), the upper range's first 448 particles cost 7.9-10.2 ns each in `adjacent`
+/// against 4.9-5.5 in its middle (1.0-2.4 us more per pass, most of it in the first 64), and
+/// about their middle's cost in `gap` (64 particles, 1.5 KB per array, are enough), `away` (where
+/// the lower range's downward walk costs it some 15 % more) and `separate`: the lower core fetches
+/// lines past the end of its walk (its hardware prefetchers), and the upper one must take them
+/// back across the machine. Documentation/PerformanceLog.md, nineteenth session.
+///
+///     range-boundary-benchmark [--particles 3200] [--edge 448] [--gap 64] [--passes 20000]
+///                              [--layouts adjacent,gap,away,separate]
+
+#include "BenchmarkCores.h"
+#include "BenchmarkOptions.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+enum class Layout { adjacent, gap, away, separate };
+
+/// Vec3 fields per particle: the even ones are added to, each from the odd one after it.
+constexpr int fields = 8;
+
+/// Three doubles, a particle's entry in a field.
+struct Triple {
+    double x;
+    double y;
+    double z;
+};
+
+/// A set of `fields` arrays of one Triple per particle, each on pages of its own.
+class FieldArrays {
+public:
+    explicit FieldArrays(std::size_t particles) {
+        const std::size_t bytes = ((particles * sizeof(Triple) + 4095) / 4096) * 4096;
+        for (auto& field : fields_) {
+            field.reset(static_cast<Triple*>(std::aligned_alloc(4096, bytes)));
+            if (!field) {
+                throw std::bad_alloc();
+            }
+            std::fill(field.get(), field.get() + particles, Triple{1.0, 1.0, 1.0});
+        }
+    }
+    Triple* field(int f) const { return fields_[f].get(); }
+
+private:
+    struct Free {
+        void operator()(Triple* p) const { std::free(p); }
+    };
+    std::unique_ptr<Triple, Free> fields_[fields];
+};
+
+/// The kick of particle i: each even field gains a small multiple of the odd one after it, which
+/// is then overwritten (as a move sets the force to m g once it has used it).
+inline void kickParticle(Triple* const* field, std::size_t i) {
+    for (int f = 0; f < fields; f += 2) {
+        Triple& vector = field[f][i];
+        Triple& rate = field[f + 1][i];
+        vector.x += 1e-9 * rate.x;
+        vector.y += 1e-9 * rate.y;
+        vector.z += 1e-9 * rate.z;
+        rate.x = 0.5 * rate.x + 1.0;
+    }
+}
+
+/// The particles [begin, end), upwards or downwards.
+void kickParticles(Triple* const* field, std::size_t begin, std::size_t end, bool downwards) {
+    if (downwards) {
+        for (std::size_t i = end; i-- > begin;) {
+            kickParticle(field, i);
+        }
+    } else {
+        for (std::size_t i = begin; i < end; ++i) {
+            kickParticle(field, i);
+        }
+    }
+}
+
+/// One thread's medians [ns per particle] of its range's first part, middle and last part.
+struct PartCosts {
+    double first = 0.0;
+    double middle = 0.0;
+    double last = 0.0;
+};
+
+struct alignas(64) PassCount {
+    std::atomic<int> value{0};
+};
+
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+}
+
+/// Both threads' part costs for one layout.
+std::vector<PartCosts> timeLayout(Layout layout, std::size_t particles, std::size_t edge, std::size_t gap,
+                                  int passes, const std::vector<int>& cores) {
+    const std::size_t half = particles / 2;
+    const std::size_t upperStart = layout == Layout::gap ? half + gap : half;
+    const FieldArrays shared(upperStart + half);
+    const FieldArrays ownOfUpper(layout == Layout::separate ? upperStart + half : 1);
+    PassCount done[2];
+    std::vector<PartCosts> costs(2);
+    auto run = [&](int thread) {
+        pinCallingThreadTo(cores[static_cast<std::size_t>(thread)]);
+        const FieldArrays& arrays = thread == 1 && layout == Layout::separate ? ownOfUpper : shared;
+        Triple* field[fields];
+        for (int f = 0; f < fields; ++f) {
+            field[f] = arrays.field(f);
+        }
+        const std::size_t begin = thread == 0 ? 0 : upperStart;
+        const std::size_t end = begin + half;
+        const std::size_t cut[4] = {begin, begin + edge, end - edge, end};
+        const bool downwards = thread == 0 && layout == Layout::away;
+        std::vector<double> seconds[3];
+        for (auto& part : seconds) {
+            part.reserve(static_cast<std::size_t>(passes));
+        }
+        for (int pass = 0; pass < passes; ++pass) {
+            for (int k = 0; k < 3; ++k) {
+                const int part = downwards ? 2 - k : k; // parts in walking order
+                const auto start = std::chrono::steady_clock::now();
+                kickParticles(field, cut[part], cut[part + 1], downwards);
+                seconds[part].push_back(
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+            }
+            done[thread].value.store(pass + 1, std::memory_order_release);
+            while (done[1 - thread].value.load(std::memory_order_acquire) < pass + 1) {
+            }
+        }
+        PartCosts& mine = costs[static_cast<std::size_t>(thread)];
+        mine.first = 1e9 * median(seconds[0]) / static_cast<double>(edge);
+        mine.middle = 1e9 * median(seconds[1]) / static_cast<double>(half - 2 * edge);
+        mine.last = 1e9 * median(seconds[2]) / static_cast<double>(edge);
+    };
+    std::thread upper(run, 1);
+    run(0);
+    upper.join();
+    return costs;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    namespace po = boost::program_options;
+    std::size_t particles = 3200;
+    std::size_t edge = 448;
+    std::size_t gap = 64;
+    int passes = 20000;
+    std::string layoutsText = "adjacent,gap,away,separate";
+    po::options_description options("range-boundary-benchmark options");
+    options.add_options()("help", "print the options")(
+        "particles", po::value(&particles)->default_value(particles), "particles in both ranges")(
+        "edge", po::value(&edge)->default_value(edge), "particles in a range's first and last timed parts")(
+        "gap", po::value(&gap)->default_value(gap), "particles between the ranges in the gap layout")(
+        "passes", po::value(&passes)->default_value(passes),
+        "passes per layout")("layouts", po::value(&layoutsText)->default_value(layoutsText),
+                             "comma-separated: adjacent, gap, away, separate");
+    std::vector<Layout> layouts;
+    try {
+        if (parseOptionsOrPrintHelp(argc, argv, options)) {
+            return 0;
+        }
+        if (passes < 1 || edge < 1 || particles < 6 * edge) {
+            throw std::invalid_argument(
+                "--passes and --edge must be at least 1, and --particles at least 6 x --edge");
+        }
+        std::stringstream names(layoutsText);
+        for (std::string name; std::getline(names, name, ',');) {
+            layouts.push_back(namedChoice<Layout>("--layouts", name,
+                                                  {{"adjacent", Layout::adjacent},
+                                                   {"gap", Layout::gap},
+                                                   {"away", Layout::away},
+                                                   {"separate", Layout::separate}}));
+        }
+    } catch (const std::exception& error) {
+        std::cerr << "error: " << error.what() << "\n";
+        return 2;
+    }
+    const std::vector<int> cores = allowedCores(2);
+    if (cores.size() < 2) {
+        std::cerr << "error: range-boundary-benchmark needs two allowed cores, the process has "
+                  << cores.size() << "\n";
+        return 2;
+    }
+    std::printf("two ranges of %zu particles on cores %d and %d, %d passes; ns per particle (median over the "
+                "passes)\n",
+                particles / 2, cores[0], cores[1], passes);
+    std::printf("%10s %28s %28s %26s\n", "layout", "lower: first middle last", "upper: first middle last",
+                "upper's first part, extra");
+    for (std::size_t l = 0; l < layouts.size(); ++l) {
+        const std::vector<PartCosts> costs = timeLayout(layouts[l], particles, edge, gap, passes, cores);
+        const double extra = 1e-3 * static_cast<double>(edge) * (costs[1].first - costs[1].middle);
+        static const char* names[] = {"adjacent", "gap", "away", "separate"};
+        std::printf("%10s %9.2f %8.2f %8.2f  %9.2f %8.2f %8.2f  %14.2f us per pass\n",
+                    names[static_cast<int>(layouts[l])], costs[0].first, costs[0].middle, costs[0].last,
+                    costs[1].first, costs[1].middle, costs[1].last, extra);
+    }
+    return 0;
+}
