@@ -21,8 +21,8 @@
 /// lines past the end of its walk (its hardware prefetchers), and the upper one must take them
 /// back across the machine. Documentation/PerformanceLog.md, nineteenth session.
 ///
-///     range-boundary-benchmark [--particles 3200] [--edge 448] [--gap 64] [--passes 20000]
-///                              [--layouts adjacent,gap,away,separate]
+///     range-boundary-benchmark [--particles 3200] [--edge 448] [--gap 64] [--offset 832]
+///                              [--passes 20000] [--layouts adjacent,gap,away,separate]
 
 #include "BenchmarkCores.h"
 #include "BenchmarkOptions.h"
@@ -58,23 +58,27 @@ struct Triple {
 /// A set of `fields` arrays of one Triple per particle, each on pages of its own.
 class FieldArrays {
 public:
-    explicit FieldArrays(std::size_t particles) {
-        const std::size_t bytes = ((particles * sizeof(Triple) + 4095) / 4096) * 4096;
-        for (auto& field : fields_) {
-            field.reset(static_cast<Triple*>(std::aligned_alloc(4096, bytes)));
-            if (!field) {
+    /// Field f starts `f * offset` bytes (a multiple of 64, wrapping at a page) into its pages.
+    FieldArrays(std::size_t particles, std::size_t offset) {
+        const std::size_t bytes = ((particles * sizeof(Triple) + 2 * 4096) / 4096) * 4096;
+        for (int f = 0; f < fields; ++f) {
+            fields_[f].reset(static_cast<char*>(std::aligned_alloc(4096, bytes)));
+            if (!fields_[f]) {
                 throw std::bad_alloc();
             }
-            std::fill(field.get(), field.get() + particles, Triple{1.0, 1.0, 1.0});
+            start_[f] =
+                reinterpret_cast<Triple*>(fields_[f].get() + (static_cast<std::size_t>(f) * offset) % 4096);
+            std::fill(start_[f], start_[f] + particles, Triple{1.0, 1.0, 1.0});
         }
     }
-    Triple* field(int f) const { return fields_[f].get(); }
+    Triple* field(int f) const { return start_[f]; }
 
 private:
     struct Free {
-        void operator()(Triple* p) const { std::free(p); }
+        void operator()(char* p) const { std::free(p); }
     };
-    std::unique_ptr<Triple, Free> fields_[fields];
+    std::unique_ptr<char, Free> fields_[fields];
+    Triple* start_[fields] = {};
 };
 
 /// The kick of particle i: each even field gains a small multiple of the odd one after it, which
@@ -121,11 +125,11 @@ double median(std::vector<double> values) {
 
 /// Both threads' part costs for one layout.
 std::vector<PartCosts> timeLayout(Layout layout, std::size_t particles, std::size_t edge, std::size_t gap,
-                                  int passes, const std::vector<int>& cores) {
+                                  std::size_t offset, int passes, const std::vector<int>& cores) {
     const std::size_t half = particles / 2;
     const std::size_t upperStart = layout == Layout::gap ? half + gap : half;
-    const FieldArrays shared(upperStart + half);
-    const FieldArrays ownOfUpper(layout == Layout::separate ? upperStart + half : 1);
+    const FieldArrays shared(upperStart + half, offset);
+    const FieldArrays ownOfUpper(layout == Layout::separate ? upperStart + half : 1, offset);
     PassCount done[2];
     std::vector<PartCosts> costs(2);
     auto run = [&](int thread) {
@@ -173,6 +177,7 @@ int main(int argc, char** argv) {
     std::size_t particles = 3200;
     std::size_t edge = 448;
     std::size_t gap = 64;
+    std::size_t offset = 832;
     int passes = 20000;
     std::string layoutsText = "adjacent,gap,away,separate";
     po::options_description options("range-boundary-benchmark options");
@@ -180,6 +185,8 @@ int main(int argc, char** argv) {
         "particles", po::value(&particles)->default_value(particles), "particles in both ranges")(
         "edge", po::value(&edge)->default_value(edge), "particles in a range's first and last timed parts")(
         "gap", po::value(&gap)->default_value(gap), "particles between the ranges in the gap layout")(
+        "offset", po::value(&offset)->default_value(offset),
+        "bytes (a multiple of 64) by which each field starts further into its page than the one before")(
         "passes", po::value(&passes)->default_value(passes),
         "passes per layout")("layouts", po::value(&layoutsText)->default_value(layoutsText),
                              "comma-separated: adjacent, gap, away, separate");
@@ -216,7 +223,8 @@ int main(int argc, char** argv) {
     std::printf("%10s %28s %28s %26s\n", "layout", "lower: first middle last", "upper: first middle last",
                 "upper's first part, extra");
     for (std::size_t l = 0; l < layouts.size(); ++l) {
-        const std::vector<PartCosts> costs = timeLayout(layouts[l], particles, edge, gap, passes, cores);
+        const std::vector<PartCosts> costs =
+            timeLayout(layouts[l], particles, edge, gap, offset, passes, cores);
         const double extra = 1e-3 * static_cast<double>(edge) * (costs[1].first - costs[1].middle);
         static const char* names[] = {"adjacent", "gap", "away", "separate"};
         std::printf("%10s %9.2f %8.2f %8.2f  %9.2f %8.2f %8.2f  %14.2f us per pass\n",

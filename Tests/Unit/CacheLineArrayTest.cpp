@@ -60,3 +60,33 @@ TEST(CacheLineArray, CopiesAndSmallArraysStartOnACacheLineToo) {
         EXPECT_EQ(copy, values);
     }
 }
+
+// A core that walks up to an array's end fetches up to a kilobyte beyond it; no other array's
+// elements, nor any other allocation, may lie there (Math/CacheLineArray.h).
+TEST(CacheLineArray, NoOtherAllocationStartsInTheGapAfterAnArray) {
+    constexpr std::size_t gap = CacheLineAllocator<Vec3>::trailingGap;
+    static_assert(gap >= 1024, "the prefetchers ran up to 1 KiB past a walk's end");
+    std::vector<CacheLineArray<Vec3>> arrays;
+    std::vector<std::unique_ptr<char[]>> others;
+    for (std::size_t k = 0; k < 40; ++k) {
+        arrays.emplace_back(100 + 37 * k);
+        others.push_back(std::make_unique<char[]>(16 + 8 * k));
+    }
+    auto startsInGapAfter = [&](const void* start) {
+        const auto address = reinterpret_cast<std::uintptr_t>(start);
+        for (const CacheLineArray<Vec3>& array : arrays) {
+            const auto end = reinterpret_cast<std::uintptr_t>(array.data() + array.size());
+            if (address >= end && address < end + gap) {
+                return true;
+            }
+        }
+        return false;
+    };
+    for (const CacheLineArray<Vec3>& array : arrays) {
+        EXPECT_FALSE(startsInGapAfter(array.data())) << "an array at " << array.data();
+    }
+    for (const auto& other : others) {
+        EXPECT_FALSE(startsInGapAfter(other.get()))
+            << "an allocation at " << static_cast<const void*>(other.get());
+    }
+}
