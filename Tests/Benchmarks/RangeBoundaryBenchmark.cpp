@@ -14,12 +14,13 @@
 /// `separate` (each thread its own arrays).
 ///
 /// On the AMD EPYC machine of the nineteenth session, with its cores far apart (a cache line's
-/// round trip 590 ns), the upper range's first 448 particles cost 7.9-10.2 ns each in `adjacent`
-/// against 4.9-5.5 in its middle (1.0-2.4 us more per pass, most of it in the first 64), and
-/// about their middle's cost in `gap` (64 particles, 1.5 KB per array, are enough), `away` (where
-/// the lower range's downward walk costs it some 15 % more) and `separate`: the lower core fetches
-/// lines past the end of its walk (its hardware prefetchers), and the upper one must take them
-/// back across the machine. Documentation/PerformanceLog.md, nineteenth session.
+/// round trip 625-647 ns), the upper range's first 448 particles cost 7.6 ns each in `adjacent`
+/// against 4.2 in its middle (1.5 us more per pass, 1.2 with `--offset 0`; most of it in the
+/// first 64), and what its middle costs in `gap` (64 particles, 1.5 KB per array, are enough;
+/// 768 bytes left a third of it), `away` (where the lower range's downward walk costs it some
+/// 20 % more) and `separate`: the lower core fetches lines past the end of its walk (its hardware
+/// prefetchers), and the upper one must take them back across the machine.
+/// Documentation/PerformanceLog.md, nineteenth session.
 ///
 ///     range-boundary-benchmark [--particles 3200] [--edge 448] [--gap 64] [--offset 832]
 ///                              [--passes 20000] [--layouts adjacent,gap,away,separate]
