@@ -9,7 +9,7 @@
 /// to an array's end fetches up to a kilobyte beyond it (its hardware prefetchers), and where the
 /// next array started there, in a two-thread step the upper range's core took the first lines of
 /// the lower range's next array from the other core at every walk, which then had to fetch them
-/// back: 1.5-2 us of a 74 us step with the AMD EPYC's cores far apart (PerformanceLog.md,
+/// back: 1-2 us of a 74 us step with the AMD EPYC's cores far apart (PerformanceLog.md,
 /// nineteenth session; `range-boundary-benchmark` measures the same within one array). The
 /// arithmetic is the same, and so are the bits.
 
