@@ -14,6 +14,7 @@
 /// arithmetic is the same, and so are the bits.
 
 #include <cstddef>
+#include <limits>
 #include <new>
 #include <vector>
 
@@ -35,7 +36,7 @@ struct CacheLineAllocator {
     /// Room for `count` elements, starting on a cache line, and the trailing gap; throws
     /// std::bad_alloc if there is none.
     T* allocate(std::size_t count) {
-        if (count > (static_cast<std::size_t>(-1) - trailingGap) / sizeof(T)) {
+        if (count > (std::numeric_limits<std::size_t>::max() - trailingGap) / sizeof(T)) {
             throw std::bad_array_new_length();
         }
         return static_cast<T*>(::operator new (count * sizeof(T) + trailingGap, std::align_val_t{alignment}));

@@ -48,6 +48,8 @@ enum class Layout { adjacent, gap, away, separate };
 
 /// Vec3 fields per particle: the even ones are added to, each from the odd one after it.
 constexpr int fields = 8;
+/// Bytes per page (the arrays' alignment).
+constexpr std::size_t pageBytes = 4096;
 
 /// Three doubles, a particle's entry in a field.
 struct Triple {
@@ -61,14 +63,14 @@ class FieldArrays {
 public:
     /// Field f starts `f * offset` bytes (a multiple of 64, wrapping at a page) into its pages.
     FieldArrays(std::size_t particles, std::size_t offset) {
-        const std::size_t bytes = ((particles * sizeof(Triple) + 2 * 4096) / 4096) * 4096;
+        const std::size_t bytes = ((particles * sizeof(Triple) + 2 * pageBytes) / pageBytes) * pageBytes;
         for (int f = 0; f < fields; ++f) {
-            fields_[f].reset(static_cast<char*>(std::aligned_alloc(4096, bytes)));
+            fields_[f].reset(static_cast<char*>(std::aligned_alloc(pageBytes, bytes)));
             if (!fields_[f]) {
                 throw std::bad_alloc();
             }
-            start_[f] =
-                reinterpret_cast<Triple*>(fields_[f].get() + (static_cast<std::size_t>(f) * offset) % 4096);
+            start_[f] = reinterpret_cast<Triple*>(fields_[f].get() +
+                                                  (static_cast<std::size_t>(f) * offset) % pageBytes);
             std::fill(start_[f], start_[f] + particles, Triple{1.0, 1.0, 1.0});
         }
     }
@@ -115,6 +117,7 @@ struct PartCosts {
     double last = 0.0;
 };
 
+/// How many passes a thread has finished, on a cache line of its own.
 struct alignas(64) PassCount {
     std::atomic<int> value{0};
 };
