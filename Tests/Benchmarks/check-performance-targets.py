@@ -250,9 +250,12 @@ def main():
         output = sitting.run(["bash", LAMMPS_SCRIPT, "6000", str(args.rounds)], env={"WORK": work, "CPU": "0"})
         lammps.values = [float(x) for x in re.findall(r"ratio (\S+)$", output, re.M)]
 
+    scaling_round_trips = []  # around the two-thread scaling run, whose small beds follow the cores' distance
     if args.scaling:
         for threads in (1, 2):
             print(f"scaling, {threads} thread(s)", flush=True)
+            if threads == 2:
+                scaling_round_trips.append(round_trip(sitting.run([CORE_TO_CORE])))
             # Five interleaved rounds, not three: the flatness takes the median over the rounds of
             # each size's cost against its round's median, and of three rounds two noisy ones
             # decided it (PerformanceLog.md, tenth session, run 7).
@@ -263,6 +266,8 @@ def main():
             flatness, bytes_per_particle = scaling_figures(output)
             flat[threads].values = [flatness]
             memory[threads].values = [bytes_per_particle]
+            if threads == 2:
+                scaling_round_trips.append(round_trip(sitting.run([CORE_TO_CORE])))
 
     print("thread-independence tests", flush=True)
     tests = subprocess.run(["ctest", "--test-dir", os.path.join(ROOT, "build", "release"), "-R",
@@ -291,7 +296,9 @@ def main():
     lines += ["", f"Time the machine took from the cores (host-gaps-benchmark, 2 s, gaps over 20 us), before the "
               f"rounds: {host_gaps[0]}; after them: {host_gaps[1]}.",
               "", f"A cache line's round trip between the two cores (core-to-core-benchmark), before the rounds: "
-              f"{round_trips[0]}; after them: {round_trips[1]}."]
+              f"{round_trips[0]}; after them: {round_trips[1]}"
+              + (f"; before and after the two-thread scaling run: {scaling_round_trips[0]}, {scaling_round_trips[1]}."
+                 if scaling_round_trips else ".")]
     table = "\n".join(lines) + "\n"
     print()
     print(table)
