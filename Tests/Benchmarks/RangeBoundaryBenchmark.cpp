@@ -11,7 +11,9 @@
 /// The layouts: `adjacent` (the kernel's: the upper range starts where the lower ends, in the same
 /// arrays, both walked upwards), `gap` (the upper range `--gap` particles further on in memory),
 /// `away` (adjacent, the lower range walked downwards, so that both walks leave the boundary),
-/// `separate` (each thread its own arrays).
+/// `separate` (each thread its own arrays), `tail` (adjacent, the lower range's last `--tail`
+/// particles walked downwards after the rest upwards, in chunks of `--tail-chunk` each walked
+/// upwards if more than one) and `rotated` (adjacent, the upper range walking its first part last).
 ///
 /// On the AMD EPYC machine of the nineteenth session, with its cores far apart (a cache line's
 /// round trip 625-647 ns), the upper range's first 448 particles cost 7.6 ns each in `adjacent`
@@ -20,10 +22,16 @@
 /// 768 bytes left a third of it), `away` (where the lower range's downward walk costs it some
 /// 20 % more) and `separate`: the lower core fetches lines past the end of its walk (its hardware
 /// prefetchers), and the upper one must take them back across the machine.
-/// Documentation/PerformanceLog.md, nineteenth session.
+/// Documentation/PerformanceLog.md, nineteenth session. In the twentieth, cores far (579 ns):
+/// adjacent 1.54-1.56 us per pass; `rotated` 1.42-1.46 (the upper core pays for the lines'
+/// crossing whenever it walks them); `tail` (64) 0.04-0.07, but the lower range's last part then
+/// costs 7.1 ns per particle against 3.6 (its downward walk, at 25 ns per particle, pays the
+/// same lines back), with 448 particles 28 ns per particle. The downward walks' speed depends on
+/// the compiled loop: kickParticles is kept out of line so that every layout walks the same code.
 ///
 ///     range-boundary-benchmark [--particles 3200] [--edge 448] [--gap 64] [--offset 832]
-///                              [--passes 20000] [--layouts adjacent,gap,away,separate]
+///                              [--tail 64] [--tail-chunk 1] [--passes 20000]
+///                              [--layouts adjacent,gap,away,separate,tail,rotated]
 
 #include "BenchmarkCores.h"
 #include "BenchmarkOptions.h"
@@ -44,7 +52,7 @@
 
 namespace {
 
-enum class Layout { adjacent, gap, away, separate };
+enum class Layout { adjacent, gap, away, separate, tail, rotated };
 
 /// Vec3 fields per particle: the even ones are added to, each from the odd one after it.
 constexpr int fields = 8;
@@ -97,8 +105,9 @@ inline void kickParticle(Triple* const* field, std::size_t i) {
     }
 }
 
-/// The particles [begin, end), upwards or downwards.
-void kickParticles(Triple* const* field, std::size_t begin, std::size_t end, bool downwards) {
+/// The particles [begin, end), upwards or downwards (out of line: see the file comment).
+[[gnu::noinline]] void kickParticles(Triple* const* field, std::size_t begin, std::size_t end,
+                                     bool downwards) {
     if (downwards) {
         for (std::size_t i = end; i-- > begin;) {
             kickParticle(field, i);
@@ -127,9 +136,53 @@ double median(std::vector<double> values) {
     return values[values.size() / 2];
 }
 
+/// A stretch of one thread's pass: the particles [begin, end) of its range's part `part` (0 the
+/// first `--edge`, 1 the middle, 2 the last), walked upwards or downwards.
+struct Stretch {
+    int part;
+    std::size_t begin;
+    std::size_t end;
+    bool downwards;
+};
+
+/// How the tail layout walks the lower range's end: `tail` particles walked downwards, in chunks
+/// of `chunk` (each walked upwards unless a chunk is one particle).
+struct TailWalk {
+    std::size_t tail;
+    std::size_t chunk;
+};
+
+/// One thread's pass over its range, whose parts meet at `cut`, as stretches in walking order.
+std::vector<Stretch> passStretches(Layout layout, int thread, const std::size_t (&cut)[4],
+                                   TailWalk tailWalk) {
+    std::vector<Stretch> stretches;
+    if (thread == 0 && layout == Layout::away) {
+        for (int part = 2; part >= 0; --part) {
+            stretches.push_back({part, cut[part], cut[part + 1], true});
+        }
+    } else if (thread == 1 && layout == Layout::rotated) {
+        for (int part : {1, 2, 0}) {
+            stretches.push_back({part, cut[part], cut[part + 1], false});
+        }
+    } else if (thread == 0 && layout == Layout::tail) {
+        stretches.push_back({0, cut[0], cut[1], false});
+        stretches.push_back({1, cut[1], cut[2], false});
+        stretches.push_back({2, cut[2], cut[3] - tailWalk.tail, false});
+        for (std::size_t chunkEnd = cut[3]; chunkEnd > cut[3] - tailWalk.tail; chunkEnd -= tailWalk.chunk) {
+            stretches.push_back({2, chunkEnd - tailWalk.chunk, chunkEnd, tailWalk.chunk == 1});
+        }
+    } else {
+        for (int part = 0; part < 3; ++part) {
+            stretches.push_back({part, cut[part], cut[part + 1], false});
+        }
+    }
+    return stretches;
+}
+
 /// Both threads' part costs for one layout.
 std::vector<PartCosts> timeLayout(Layout layout, std::size_t particles, std::size_t edge, std::size_t gap,
-                                  std::size_t offset, int passes, const std::vector<int>& cores) {
+                                  std::size_t offset, TailWalk tailWalk, int passes,
+                                  const std::vector<int>& cores) {
     const std::size_t half = particles / 2;
     const std::size_t upperStart = layout == Layout::gap ? half + gap : half;
     const FieldArrays shared(upperStart + half, offset);
@@ -146,18 +199,21 @@ std::vector<PartCosts> timeLayout(Layout layout, std::size_t particles, std::siz
         const std::size_t begin = thread == 0 ? 0 : upperStart;
         const std::size_t end = begin + half;
         const std::size_t cut[4] = {begin, begin + edge, end - edge, end};
-        const bool downwards = thread == 0 && layout == Layout::away;
+        const std::vector<Stretch> stretches = passStretches(layout, thread, cut, tailWalk);
         std::vector<double> seconds[3];
         for (auto& part : seconds) {
             part.reserve(static_cast<std::size_t>(passes));
         }
         for (int pass = 0; pass < passes; ++pass) {
-            for (int k = 0; k < 3; ++k) {
-                const int part = downwards ? 2 - k : k; // parts in walking order
+            double partSeconds[3] = {0.0, 0.0, 0.0};
+            for (const Stretch& stretch : stretches) {
                 const auto start = std::chrono::steady_clock::now();
-                kickParticles(field, cut[part], cut[part + 1], downwards);
-                seconds[part].push_back(
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+                kickParticles(field, stretch.begin, stretch.end, stretch.downwards);
+                partSeconds[stretch.part] +=
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            }
+            for (int part = 0; part < 3; ++part) {
+                seconds[part].push_back(partSeconds[part]);
             }
             done[thread].value.store(pass + 1, std::memory_order_release);
             while (done[1 - thread].value.load(std::memory_order_acquire) < pass + 1) {
@@ -182,6 +238,8 @@ int main(int argc, char** argv) {
     std::size_t edge = 448;
     std::size_t gap = 64;
     std::size_t offset = 832;
+    std::size_t tail = 64;
+    std::size_t tailChunk = 1;
     int passes = 20000;
     std::string layoutsText = "adjacent,gap,away,separate";
     po::options_description options("range-boundary-benchmark options");
@@ -191,9 +249,13 @@ int main(int argc, char** argv) {
         "gap", po::value(&gap)->default_value(gap), "particles between the ranges in the gap layout")(
         "offset", po::value(&offset)->default_value(offset),
         "bytes (a multiple of 64) by which each field starts further into its page than the one before")(
+        "tail", po::value(&tail)->default_value(tail),
+        "particles at the lower range's end walked downwards in the tail layout")(
+        "tail-chunk", po::value(&tailChunk)->default_value(tailChunk),
+        "the tail is walked downwards in chunks of this many particles, each walked upwards")(
         "passes", po::value(&passes)->default_value(passes),
         "passes per layout")("layouts", po::value(&layoutsText)->default_value(layoutsText),
-                             "comma-separated: adjacent, gap, away, separate");
+                             "comma-separated: adjacent, gap, away, separate, tail, rotated");
     std::vector<Layout> layouts;
     try {
         if (parseOptionsOrPrintHelp(argc, argv, options)) {
@@ -203,13 +265,19 @@ int main(int argc, char** argv) {
             throw std::invalid_argument(
                 "--passes and --edge must be at least 1, and --particles at least 6 x --edge");
         }
+        if (tail > edge || tailChunk < 1 || tail % tailChunk != 0) {
+            throw std::invalid_argument(
+                "--tail must be at most --edge and a multiple of --tail-chunk (at least 1)");
+        }
         std::stringstream names(layoutsText);
         for (std::string name; std::getline(names, name, ',');) {
             layouts.push_back(namedChoice<Layout>("--layouts", name,
                                                   {{"adjacent", Layout::adjacent},
                                                    {"gap", Layout::gap},
                                                    {"away", Layout::away},
-                                                   {"separate", Layout::separate}}));
+                                                   {"separate", Layout::separate},
+                                                   {"tail", Layout::tail},
+                                                   {"rotated", Layout::rotated}}));
         }
     } catch (const std::exception& error) {
         std::cerr << "error: " << error.what() << "\n";
@@ -228,9 +296,9 @@ int main(int argc, char** argv) {
                 "upper's first part, extra");
     for (std::size_t l = 0; l < layouts.size(); ++l) {
         const std::vector<PartCosts> costs =
-            timeLayout(layouts[l], particles, edge, gap, offset, passes, cores);
+            timeLayout(layouts[l], particles, edge, gap, offset, {tail, tailChunk}, passes, cores);
         const double extra = 1e-3 * static_cast<double>(edge) * (costs[1].first - costs[1].middle);
-        static const char* names[] = {"adjacent", "gap", "away", "separate"};
+        static const char* names[] = {"adjacent", "gap", "away", "separate", "tail", "rotated"};
         std::printf("%10s %9.2f %8.2f %8.2f  %9.2f %8.2f %8.2f  %14.2f us per pass\n",
                     names[static_cast<int>(layouts[l])], costs[0].first, costs[0].middle, costs[0].last,
                     costs[1].first, costs[1].middle, costs[1].last, extra);
