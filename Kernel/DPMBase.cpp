@@ -300,14 +300,14 @@ void DPMBase::finishStep() {
 
 InteractionHandler::ParticleRangeMove DPMBase::particleMove() {
     // (The lambdas capture one word, which std::function holds without allocating.)
-    return [this](std::size_t begin, std::size_t end, const Vec3* reference) {
+    return [this](std::size_t begin, std::size_t end, const GappedArray<Vec3>* reference) {
         return kickDriftAndStartForcesParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_,
                                                     gravity_, begin, end, reference);
     };
 }
 
 InteractionHandler::ParticleRangeMove DPMBase::particleKickAndMoveAhead() {
-    return [this](std::size_t begin, std::size_t end, const Vec3*) {
+    return [this](std::size_t begin, std::size_t end, const GappedArray<Vec3>*) {
         return kickAndStartNextStepParticleRange(particles_, 0.5 * timeStep_, timeStep_, rotation_, gravity_,
                                                  begin, end);
     };

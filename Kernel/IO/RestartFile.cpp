@@ -73,14 +73,13 @@ std::vector<WallState> wallStates(const WallHandler& walls) {
 // The particles go array by array, as they are held in memory.
 void encodeParticles(ByteWriter& out, const ParticleHandler& particles) {
     out.u64(particles.size());
-    for (const CacheLineArray<Vec3>* array :
-         {&particles.position, &particles.velocity, &particles.angularVelocity, &particles.force,
-          &particles.torque}) {
+    for (const GappedArray<Vec3>* array : {&particles.position, &particles.velocity,
+                                           &particles.angularVelocity, &particles.force, &particles.torque}) {
         for (const Vec3& v : *array) {
             out.vec3(v);
         }
     }
-    for (const CacheLineArray<double>* array :
+    for (const GappedArray<double>* array :
          {&particles.radius, &particles.mass, &particles.inverseMass, &particles.inverseInertia}) {
         for (const double value : *array) {
             out.f64(value);
@@ -213,14 +212,14 @@ Payload checkedPayload(const std::string& path, std::span<const unsigned char> f
 ParticleHandler decodeParticles(ByteReader& in, std::uint32_t version) {
     const std::size_t n = in.count(version >= 2 ? bytesPerParticle : bytesPerParticleVersion1, "particle");
     ParticleHandler particles;
-    for (CacheLineArray<Vec3>* array : {&particles.position, &particles.velocity, &particles.angularVelocity,
-                                        &particles.force, &particles.torque}) {
+    for (GappedArray<Vec3>* array : {&particles.position, &particles.velocity, &particles.angularVelocity,
+                                     &particles.force, &particles.torque}) {
         array->resize(n);
         for (Vec3& v : *array) {
             v = in.vec3();
         }
     }
-    for (CacheLineArray<double>* array :
+    for (GappedArray<double>* array :
          {&particles.radius, &particles.mass, &particles.inverseMass, &particles.inverseInertia}) {
         array->resize(n);
         for (double& value : *array) {

@@ -25,7 +25,6 @@
 #include <array>
 #include <charconv>
 #include <fstream>
-#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -49,7 +48,9 @@ public:
     std::string message;
 };
 
-vtkNew<vtkDoubleArray> vectorArray(const char* name, std::span<const Vec3> values) {
+/// A VTK array of three components from an array of Vec3 (anything with size() and operator[]).
+template <class Vec3Array>
+vtkNew<vtkDoubleArray> vectorArray(const char* name, const Vec3Array& values) {
     vtkNew<vtkDoubleArray> array;
     array->SetName(name);
     array->SetNumberOfComponents(3);

@@ -12,17 +12,23 @@ namespace {
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "the kicks read arrays of Vec3 as flat arrays of doubles");
 
-/// The particle arrays of a kick and drift as flat arrays of doubles (x, y, z of particle i at 3i,
-/// 3i + 1, 3i + 2): plain pointers in locals are what lets the compiler vectorise the loops below
-/// (through the Vec3 arrays of the handler it reloaded every pointer in every iteration).
+/// The particle arrays of a kick and drift of the particles [begin, end) as flat arrays of doubles
+/// (x, y, z of particle i at 3i, 3i + 1, 3i + 2, for i in the range: each array's segment, which
+/// the range's side of the arrays' gap decides): plain pointers in locals are what lets the
+/// compiler vectorise the loops below (through the Vec3 arrays of the handler it reloaded every
+/// pointer in every iteration).
 struct FlatArrays {
-    explicit FlatArrays(ParticleHandler& particles, const Vec3* referencePositions = nullptr)
-        : velocity(particles.velocity.data()->data()),
-          angularVelocity(particles.angularVelocity.data()->data()),
-          position(particles.position.data()->data()), force(particles.force.data()->data()),
-          torque(particles.torque.data()->data()), inverseMass(particles.inverseMass.data()),
-          inverseInertia(particles.inverseInertia.data()),
-          reference(referencePositions == nullptr ? nullptr : referencePositions->data()) {}
+    FlatArrays(ParticleHandler& particles, std::size_t begin, std::size_t end,
+               const GappedArray<Vec3>* referencePositions = nullptr)
+        : velocity(particles.velocity.segment(begin, end)->data()),
+          angularVelocity(particles.angularVelocity.segment(begin, end)->data()),
+          position(particles.position.segment(begin, end)->data()),
+          force(particles.force.segment(begin, end)->data()),
+          torque(particles.torque.segment(begin, end)->data()),
+          inverseMass(particles.inverseMass.segment(begin, end)),
+          inverseInertia(particles.inverseInertia.segment(begin, end)),
+          reference(referencePositions == nullptr ? nullptr
+                                                  : referencePositions->segment(begin, end)->data()) {}
     double* velocity;
     double* angularVelocity;
     double* position;
@@ -207,6 +213,12 @@ JANSSEN_VECTOR_CLONES void kickAndDriftRange(const FlatArrays& a, const double* 
     }
 }
 
+/// The torques of the particles [begin, end) set to zero.
+void zeroTorques(ParticleHandler& particles, std::size_t begin, std::size_t end) {
+    Vec3* const torque = particles.torque.segment(begin, end);
+    std::fill(torque + begin, torque + end, Vec3::Zero());
+}
+
 } // namespace
 
 DisplacementCheck kickAndStartNextStepParticleRange(ParticleHandler& particles, double halfTimeStep,
@@ -215,10 +227,10 @@ DisplacementCheck kickAndStartNextStepParticleRange(ParticleHandler& particles, 
     DisplacementCheck moved;
     double sumSquared = 0.0;
     if (begin < end) {
-        kickTwiceAndDriftRange(FlatArrays(particles), particles.mass.data(), gravity, halfTimeStep, timeStep,
-                               rotation, begin, end, moved.maxSpeedSquared, sumSquared);
-        std::fill(particles.torque.begin() + static_cast<std::ptrdiff_t>(begin),
-                  particles.torque.begin() + static_cast<std::ptrdiff_t>(end), Vec3::Zero());
+        kickTwiceAndDriftRange(FlatArrays(particles, begin, end), particles.mass.segment(begin, end), gravity,
+                               halfTimeStep, timeStep, rotation, begin, end, moved.maxSpeedSquared,
+                               sumSquared);
+        zeroTorques(particles, begin, end);
     }
     moved.nonFinite = !(sumSquared < 1e300);
     return moved;
@@ -229,17 +241,18 @@ void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rot
     if (begin >= end) {
         return;
     }
-    kickRange(FlatArrays(particles), halfTimeStep, rotation, begin, end);
+    kickRange(FlatArrays(particles, begin, end), halfTimeStep, rotation, begin, end);
 }
 
 DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double halfTimeStep, double timeStep,
                                             bool rotation, std::size_t begin, std::size_t end,
-                                            const Vec3* reference) {
+                                            const GappedArray<Vec3>* reference) {
     DisplacementCheck moved;
     double sumSquared = 0.0;
     if (begin < end) {
-        kickAndDriftRange(FlatArrays(particles, reference), nullptr, Vec3::Zero(), halfTimeStep, timeStep,
-                          rotation, begin, end, moved.maxSquared, moved.maxSpeedSquared, sumSquared);
+        kickAndDriftRange(FlatArrays(particles, begin, end, reference), nullptr, Vec3::Zero(), halfTimeStep,
+                          timeStep, rotation, begin, end, moved.maxSquared, moved.maxSpeedSquared,
+                          sumSquared);
     }
     moved.nonFinite = !(sumSquared < 1e300);
     return moved;
@@ -248,15 +261,14 @@ DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double h
 DisplacementCheck kickDriftAndStartForcesParticleRange(ParticleHandler& particles, double halfTimeStep,
                                                        double timeStep, bool rotation, const Vec3& gravity,
                                                        std::size_t begin, std::size_t end,
-                                                       const Vec3* reference) {
+                                                       const GappedArray<Vec3>* reference) {
     DisplacementCheck moved;
     double sumSquared = 0.0;
     if (begin < end) {
-        kickAndDriftRange(FlatArrays(particles, reference), particles.mass.data(), gravity, halfTimeStep,
-                          timeStep, rotation, begin, end, moved.maxSquared, moved.maxSpeedSquared,
-                          sumSquared);
-        std::fill(particles.torque.begin() + static_cast<std::ptrdiff_t>(begin),
-                  particles.torque.begin() + static_cast<std::ptrdiff_t>(end), Vec3::Zero());
+        kickAndDriftRange(FlatArrays(particles, begin, end, reference), particles.mass.segment(begin, end),
+                          gravity, halfTimeStep, timeStep, rotation, begin, end, moved.maxSquared,
+                          moved.maxSpeedSquared, sumSquared);
+        zeroTorques(particles, begin, end);
     }
     moved.nonFinite = !(sumSquared < 1e300);
     moved.forcesStarted = true;

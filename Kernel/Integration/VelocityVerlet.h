@@ -24,7 +24,7 @@ void kickParticleRange(ParticleHandler& particles, double halfTimeStep, bool rot
 /// DisplacementCheck is in Interactions/ContactLists.h).
 DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double halfTimeStep, double timeStep,
                                             bool rotation, std::size_t begin, std::size_t end,
-                                            const Vec3* reference = nullptr);
+                                            const GappedArray<Vec3>* reference = nullptr);
 
 /// kickAndDriftParticleRange, and then the step's force and torque set to m g and zero, ready for
 /// its contacts; the result says so (forcesStarted), and the force loops then skip their own pass
@@ -32,7 +32,7 @@ DisplacementCheck kickAndDriftParticleRange(ParticleHandler& particles, double h
 DisplacementCheck kickDriftAndStartForcesParticleRange(ParticleHandler& particles, double halfTimeStep,
                                                        double timeStep, bool rotation, const Vec3& gravity,
                                                        std::size_t begin, std::size_t end,
-                                                       const Vec3* reference = nullptr);
+                                                       const GappedArray<Vec3>* reference = nullptr);
 
 /// Where one step's force loop ends and the next step's begins, for the particles [begin, end)
 /// in one loop on the calling thread: this step's second half kick (kickParticleRange), the next

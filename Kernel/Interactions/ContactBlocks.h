@@ -256,17 +256,19 @@ appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesH
 template <bool Friction, bool SomePartnersElsewhere = false>
 [[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, ParticleHandler& particles,
                                                 Vec3* springs) {
-    Vec3* force = particles.force.data();
-    Vec3* torque = particles.torque.data();
+    Vec3* force = particles.force.storage();
+    Vec3* torque = particles.torque.storage();
+    const GapIndexMap stored = particles.gapIndexMap();
     // Consecutive contacts mostly share i (a row of the list): its sums stay in registers while
     // they do, and are added in the same order as one at a time (no j of the row equals i).
     std::size_t k = 0;
     while (k < b.count) {
-        const std::uint32_t i = b.first[k];
+        const std::uint32_t first = b.first[k];
+        const std::size_t i = stored(first);
         Vec3 forceOnI = force[i];
         Vec3 torqueOnI = torque[i];
-        for (; k < b.count && b.first[k] == i; ++k) {
-            const std::uint32_t j = b.second[k];
+        for (; k < b.count && b.first[k] == first; ++k) {
+            const std::size_t j = stored(b.second[k]);
             const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
             forceOnI += f;
             if constexpr (Friction) {
@@ -321,9 +323,10 @@ template <bool Friction>
 inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particles,
                              const SpeciesHandler& species, const LinearViscoelasticFrictionLaw* commonLaw,
                              const double* reducedMass, const Vec3* springs) {
-    const Vec3* const velocity = particles.velocity.data();
-    const Vec3* const angularVelocity = particles.angularVelocity.data();
-    const double* const radius = particles.radius.data();
+    const Vec3* const velocity = particles.velocity.storage();
+    const Vec3* const angularVelocity = particles.angularVelocity.storage();
+    const double* const radius = particles.radius.storage();
+    const GapIndexMap stored = particles.gapIndexMap();
     const SpeciesIndex* const speciesOf = particles.species.data();
     // Two contacts at a time: each array gets one 16-byte store for both instead of two 8-byte
     // ones (the gather is bound by its stores). With an odd count, the lane after the last
@@ -331,10 +334,10 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
     const std::size_t count = b.count;
     for (std::size_t k = 0; k < count; k += 2) {
         const std::size_t k1 = k + 1 < count ? k + 1 : k; // an odd count: lane k twice
-        const std::uint32_t i0 = b.first[k];
-        const std::uint32_t j0 = b.second[k];
-        const std::uint32_t i1 = b.first[k1];
-        const std::uint32_t j1 = b.second[k1];
+        const std::size_t i0 = stored(b.first[k]);
+        const std::size_t j0 = stored(b.second[k]);
+        const std::size_t i1 = stored(b.first[k1]);
+        const std::size_t j1 = stored(b.second[k1]);
         storeTwoLanes(b.radiusI, k, radius[i0], radius[i1]);
         storeTwoLanes(b.radiusJ, k, radius[j0], radius[j1]);
         storeTwoLanes(b.reducedMass, k, reducedMass[b.entry[k]], reducedMass[b.entry[k1]]);
@@ -360,11 +363,12 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
 template <bool Friction>
 [[gnu::always_inline]] inline void addPairBlockContactByContact(PairContactBlock& b,
                                                                 ParticleHandler& particles, Vec3* springs) {
-    Vec3* force = particles.force.data();
-    Vec3* torque = particles.torque.data();
+    Vec3* force = particles.force.storage();
+    Vec3* torque = particles.torque.storage();
+    const GapIndexMap stored = particles.gapIndexMap();
     for (std::size_t k = 0; k < b.count; ++k) {
-        const std::uint32_t i = b.first[k];
-        const std::uint32_t j = b.second[k];
+        const std::size_t i = stored(b.first[k]);
+        const std::size_t j = stored(b.second[k]);
         const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
         force[i] += f;
         force[j] -= f;

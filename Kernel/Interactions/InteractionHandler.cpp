@@ -112,14 +112,14 @@ bool InteractionHandler::rebuildIfNeeded(const ParticleHandler& particles, const
 
 double InteractionHandler::measureDisplacementSquared(const ParticleHandler& particles) {
     // Outside the moves (which measure the displacements while they drift), so one thread.
-    const Vec3* const positionAtBuild = positionsAtLastBuild(particles.size());
+    const GappedArray<Vec3>* const positionAtBuild = positionsAtLastBuild(particles.size());
     if (positionAtBuild == nullptr) {
         return 0.0; // the lists are stale whatever the displacements
     }
     ++displacementMeasurements_;
     double maxDisplacementSquared = 0.0;
     for (std::size_t i = 0; i < particles.size(); ++i) {
-        const double displacementSquared = (particles.position[i] - positionAtBuild[i]).squaredNorm();
+        const double displacementSquared = (particles.position[i] - (*positionAtBuild)[i]).squaredNorm();
         // NaN fails every comparison, so test for "not below" rather than "above", and test each
         // value: std::max(a, NaN) returns a, so the maximum would drop a NaN.
         if (!(displacementSquared < 1e300)) {
@@ -284,6 +284,11 @@ template <class Vector>
 void countArray(InteractionHandler::ArrayBytes& bytes, const Vector& array) {
     bytes.used += array.size() * sizeof(typename Vector::value_type);
     bytes.held += array.capacity() * sizeof(typename Vector::value_type);
+}
+template <class T>
+void countArray(InteractionHandler::ArrayBytes& bytes, const GappedArray<T>& array) {
+    bytes.used += array.size() * sizeof(T);
+    bytes.held += array.capacityBytes();
 }
 } // namespace
 
@@ -562,16 +567,16 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
     PairContactBlock& block = scratch_.front().pairs;
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
-    const auto [position, radius, rowStart, partner, spring, reducedMass, commonLaw] =
+    const auto [position, radius, stored, rowStart, partner, spring, reducedMass, commonLaw] =
         rowLoopArrays(particles, species);
     for (std::uint32_t i = begin; i < end; ++i) {
-        const Vec3 xi = position[i];
+        const Vec3 xi = position[stored(i)];
         const RowParticle row(particles, i);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
             const std::uint32_t j = partner[e];
-            const Vec3 separation = xi - position[j];
+            const Vec3 separation = xi - position[stored(j)];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[j];
+            const double radiusSum = row.radius + radius[stored(j)];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
                     forgetSpring(spring[e]); // an open contact forgets
@@ -605,8 +610,9 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
                                                      PairContactBlock& block) {
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
-    const Vec3* const position = particles.position.data();
-    const double* const radius = particles.radius.data();
+    const Vec3* const position = particles.position.storage();
+    const double* const radius = particles.radius.storage();
+    const GapIndexMap stored = particles.gapIndexMap();
     const std::uint32_t* const owner = pairs_.owner.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
@@ -625,9 +631,11 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
     for (std::uint32_t e = pairs_.rowStart[begin]; e < last; ++e) {
         const std::uint32_t i = owner[e];
         const std::uint32_t j = partner[e];
-        const Vec3 separation = position[i] - position[j];
+        const std::size_t storedI = stored(i);
+        const std::size_t storedJ = stored(j);
+        const Vec3 separation = position[storedI] - position[storedJ];
         const double distanceSquared = separation.squaredNorm();
-        const double radiusSum = radius[i] + radius[j];
+        const double radiusSum = radius[storedI] + radius[storedJ];
         const bool touching = !(distanceSquared >= radiusSum * radiusSum);
         stagePairAt(block, staged, i, j, e, separation);
         if constexpr (Friction) {

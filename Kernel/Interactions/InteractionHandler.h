@@ -132,8 +132,8 @@ public:
                          double maxDisplacementSquared);
     /// The positions at the last build, or null if the lists are stale or the particle count
     /// changed since (then the next rebuildIfNeeded rebuilds whatever the displacements).
-    const Vec3* positionsAtLastBuild(std::size_t particleCount) const {
-        return valid_ && positionAtBuild_.size() == particleCount ? positionAtBuild_.data() : nullptr;
+    const GappedArray<Vec3>* positionsAtLastBuild(std::size_t particleCount) const {
+        return valid_ && positionAtBuild_.size() == particleCount ? &positionAtBuild_ : nullptr;
     }
     /// Rebuilds the lists now from linked cells, carrying over every non-zero spring and any given to
     /// restoreSprings. Throws NumericalInstability on a non-finite position.
@@ -156,8 +156,8 @@ public:
     /// largest speed. A move that also sets its range's force to m g and its torque to zero says
     /// so in the result (DisplacementCheck::forcesStarted; DPMBase's move does), and the force
     /// loops then skip their own pass that sets them.
-    using ParticleRangeMove =
-        std::function<DisplacementCheck(std::size_t begin, std::size_t end, const Vec3* reference)>;
+    using ParticleRangeMove = std::function<DisplacementCheck(std::size_t begin, std::size_t end,
+                                                              const GappedArray<Vec3>* reference)>;
 
     /// A time step's particle work, in one parallel region when there are several threads (one
     /// region instead of two saves a start and an end of a thread team, about 3 us of a 100 us
@@ -430,8 +430,9 @@ private:
     /// What a loop over list rows reads, as pointers its caller keeps in locals: stores into the
     /// contact blocks then do not make the compiler reload them for every pair.
     struct RowLoopArrays {
-        const Vec3* position;
-        const double* radius;
+        const Vec3* position; ///< the storage: particle i at position[stored(i)]
+        const double* radius; ///< the storage: particle i at radius[stored(i)]
+        GapIndexMap stored;
         const std::uint32_t* rowStart;
         const std::uint32_t* partner;
         Vec3* spring;
@@ -439,9 +440,9 @@ private:
         const LinearViscoelasticFrictionLaw* commonLaw; ///< see commonPairLaw
     };
     RowLoopArrays rowLoopArrays(const ParticleHandler& particles, const SpeciesHandler& species) {
-        return {particles.position.data(), particles.radius.data(), pairs_.rowStart.data(),
-                pairs_.partner.data(),     pairs_.spring.data(),    pairs_.reducedMass.data(),
-                commonPairLaw(species)};
+        return {particles.position.storage(), particles.radius.storage(), particles.gapIndexMap(),
+                pairs_.rowStart.data(),       pairs_.partner.data(),      pairs_.spring.data(),
+                pairs_.reducedMass.data(),    commonPairLaw(species)};
     }
     /// The law of every particle pair if all particles are of one species (commonSpecies_), else null.
     const LinearViscoelasticFrictionLaw* commonPairLaw(const SpeciesHandler& species) const {
@@ -528,7 +529,7 @@ private:
     LinkedCellGrid grid_;
     PairList pairs_;
     std::vector<WallCandidateList> wallLists_;
-    CacheLineArray<Vec3> positionAtBuild_;
+    GappedArray<Vec3> positionAtBuild_;
     /// What the rounding of one drift may add to a displacement: a few ulps of the largest
     /// coordinate at the build (DisplacementBound::reset).
     double driftRounding_ = 0.0;

@@ -16,14 +16,23 @@ std::array<int, 3> LinkedCellGrid::cellOf(const Vec3& x) const {
 }
 
 void LinkedCellGrid::build(std::span<const Vec3> positions, double minimumCellSize) {
+    buildFrom(positions, minimumCellSize);
+}
+
+void LinkedCellGrid::build(const GappedArray<Vec3>& positions, double minimumCellSize) {
+    buildFrom(positions, minimumCellSize);
+}
+
+template <class Positions>
+void LinkedCellGrid::buildFrom(const Positions& positions, double minimumCellSize) {
     if (!(minimumCellSize > 0.0) || !std::isfinite(minimumCellSize)) {
         throw std::invalid_argument("linked cells: cell size must be positive and finite");
     }
     Vec3 lower = Vec3::Constant(0.0);
     Vec3 upper = Vec3::Constant(0.0);
     if (!positions.empty()) {
-        lower = positions.front();
-        upper = positions.front();
+        lower = positions[0];
+        upper = positions[0];
         for (const Vec3& p : positions) {
             lower = lower.cwiseMin(p);
             upper = upper.cwiseMax(p);

@@ -4,6 +4,7 @@
 /// interaction distance, so every pair closer than that lies in the same or an adjacent cell.
 /// Built by a counting sort, so building is O(N) and allocation-free once warmed up.
 
+#include "Math/GappedArray.h"
 #include "Math/Vec3.h"
 
 #include <array>
@@ -20,6 +21,8 @@ public:
     /// that the grid would exceed ~2 cells per particle (a few flying particles), the cells are
     /// enlarged: correctness needs only edge >= minimumCellSize.
     void build(std::span<const Vec3> positions, double minimumCellSize);
+    /// The same for a particle array (whose gap, if open, is skipped).
+    void build(const GappedArray<Vec3>& positions, double minimumCellSize);
 
     /// Calls visit(j) for every particle j in the 27 cells around the cell of position x
     /// (including the particle itself if x is a particle's position).
@@ -63,6 +66,9 @@ public:
     const std::vector<std::uint32_t>& particlesByCell() const { return cellParticles_; }
 
 private:
+    /// build's work for either kind of position array.
+    template <class Positions>
+    void buildFrom(const Positions& positions, double minimumCellSize);
     std::size_t linearIndex(int x, int y, int z) const {
         return static_cast<std::size_t>(x) * strides_[0] + static_cast<std::size_t>(y) * strides_[1] +
                static_cast<std::size_t>(z) * strides_[2];

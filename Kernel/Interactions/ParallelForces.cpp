@@ -395,7 +395,7 @@ template <bool Friction>
 void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const SpeciesHandler& species,
                                             double timeStep, std::int64_t begin, std::int64_t end,
                                             PairContactBlock& block) {
-    const auto [position, radius, rowStart, partner, spring, reducedMass, commonLaw] =
+    const auto [position, radius, stored, rowStart, partner, spring, reducedMass, commonLaw] =
         rowLoopArrays(particles, species);
     Vec3* const pairForce = pairForce_.data();
     Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
@@ -430,13 +430,13 @@ void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const Sp
         if (crossingStart == rowStart[i + 1] || partner[crossingStart] >= end) {
             continue;
         }
-        const Vec3 xi = position[i];
+        const Vec3 xi = position[stored(i)];
         const RowParticle row(particles, i);
         for (std::uint32_t e = crossingStart; e < rowStart[i + 1] && partner[e] < end; ++e) {
             const std::uint32_t j = partner[e];
-            const Vec3 separation = xi - position[j];
+            const Vec3 separation = xi - position[stored(j)];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[j];
+            const double radiusSum = row.radius + radius[stored(j)];
             const bool touching = distanceSquared < radiusSum * radiusSum;
             pairTouching[e] = touching ? 1 : 0;
             if (!touching) {
@@ -466,8 +466,11 @@ void InteractionHandler::startForcesWithCrossingPairs(ParticleHandler& particles
     const std::uint32_t* const incomingStart = incomingStart_.data();
     const std::uint32_t* const incomingPair = incomingPair_.data();
     const std::uint32_t* const incomingRow = incomingRow_.data();
-    Vec3* const force = particles.force.data();
-    Vec3* const torque = particles.torque.data();
+    // [begin, incomingEnd) lies in one range, so on one side of the arrays' gap.
+    Vec3* const force =
+        particles.force.segment(static_cast<std::size_t>(begin), static_cast<std::size_t>(incomingEnd));
+    Vec3* const torque =
+        particles.torque.segment(static_cast<std::size_t>(begin), static_cast<std::size_t>(incomingEnd));
     for (std::int64_t row = begin; row < incomingEnd; ++row) {
         const auto p = static_cast<std::uint32_t>(row);
         Vec3 sum = particles.mass[p] * gravity;
@@ -498,13 +501,13 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                                              std::int64_t chunkEnd, std::int64_t bufferedFrom,
                                              std::int64_t waitRow, std::int64_t& withGravity,
                                              const std::function<void()>& waitForBuffers) {
-    const auto [position, radius, rowStart, partner, spring, reducedMass, commonLaw] =
+    const auto [position, radius, stored, rowStart, partner, spring, reducedMass, commonLaw] =
         rowLoopArrays(particles, species);
     const Vec3* const pairForce = pairForce_.data();
     const Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     const std::uint8_t* const pairTouching = pairTouching_.data();
-    Vec3* const force = particles.force.data();
-    Vec3* const torque = particles.torque.data();
+    Vec3* const force = particles.force.storage();
+    Vec3* const torque = particles.torque.storage();
     PairContactBlock& block = scratch_[team].pairs;
     const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
 
@@ -539,8 +542,8 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
     for (const std::int64_t reached = std::min(bufferedFrom, chunkEnd + reach); withGravity < reached;
          ++withGravity) {
         const auto p = static_cast<std::uint32_t>(withGravity);
-        force[p] = particles.mass[p] * gravity;
-        torque[p].setZero();
+        force[stored(p)] = particles.mass[p] * gravity;
+        torque[stored(p)].setZero();
     }
     // With the branch-free pair loop, the rows below waitRow, whose partners all lie below
     // bufferedFrom, take the serial one (InteractionHandler.cpp); the rest buffer, below.
@@ -554,7 +557,7 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
             waitForBuffers();
         }
         const auto i = static_cast<std::uint32_t>(index);
-        const Vec3 xi = position[i];
+        const Vec3 xi = position[stored(i)];
         const RowParticle row(particles, i);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
             const std::uint32_t j = partner[e];
@@ -574,9 +577,9 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                 }
                 continue;
             }
-            const Vec3 separation = xi - position[j];
+            const Vec3 separation = xi - position[stored(j)];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[j];
+            const double radiusSum = row.radius + radius[stored(j)];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
                     forgetSpring(spring[e]);

@@ -64,6 +64,15 @@ void ParticleHandler::reserve(std::size_t n) {
     id.reserve(n);
 }
 
+void ParticleHandler::moveGapTo(std::size_t split) {
+    for (auto* array : {&position, &velocity, &angularVelocity, &force, &torque}) {
+        array->moveGapTo(split);
+    }
+    for (auto* array : {&radius, &mass, &inverseMass, &inverseInertia}) {
+        array->moveGapTo(split);
+    }
+}
+
 namespace {
 template <class Array>
 void reorder(Array& values, const std::vector<std::uint32_t>& newToOld) {

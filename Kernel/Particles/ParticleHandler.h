@@ -4,7 +4,7 @@
 /// particle number. The hot loops read and write these arrays directly; there is no per-particle
 /// object, virtual function or allocation.
 
-#include "Math/CacheLineArray.h"
+#include "Math/GappedArray.h"
 #include "Math/Vec3.h"
 #include "Species/SpeciesHandler.h"
 
@@ -38,6 +38,14 @@ public:
     /// Reserves room for `n` particles in every array.
     void reserve(std::size_t n);
 
+    /// Stores every array with a gap before particle `split` (GappedArray.h): the boundary of two
+    /// threads' ranges. `split` = size() closes it. Particle numbers and values do not change.
+    void moveGapTo(std::size_t split);
+    /// Closes the arrays' gap.
+    void closeGap() { moveGapTo(size()); }
+    /// Where every array stores each particle.
+    const GapIndexMap& gapIndexMap() const { return position.indexMap(); }
+
     /// Reorders the particles: the particle now at index k is the one that was at newToOld[k].
     void permute(const std::vector<std::uint32_t>& newToOld);
 
@@ -64,25 +72,26 @@ public:
     /// The mass-weighted mean position [m].
     Vec3 centreOfMass() const;
 
-    // The arrays. All have size(); force and torque hold the last computed step's sums.
+    // The arrays. All have size(); force and torque hold the last computed step's sums. The
+    // GappedArrays share their gap (moveGapTo).
     /// Centre positions [m].
-    CacheLineArray<Vec3> position;
+    GappedArray<Vec3> position;
     /// Velocities [m/s].
-    CacheLineArray<Vec3> velocity;
+    GappedArray<Vec3> velocity;
     /// Angular velocities [rad/s].
-    CacheLineArray<Vec3> angularVelocity;
+    GappedArray<Vec3> angularVelocity;
     /// Total force of the last force evaluation, gravity included [N].
-    CacheLineArray<Vec3> force;
+    GappedArray<Vec3> force;
     /// Total torque of the last force evaluation, about the centre [N m].
-    CacheLineArray<Vec3> torque;
+    GappedArray<Vec3> torque;
     /// Radii [m].
-    CacheLineArray<double> radius;
+    GappedArray<double> radius;
     /// Masses, rho 4/3 pi r^3 [kg].
-    CacheLineArray<double> mass;
+    GappedArray<double> mass;
     /// 1 / mass [1/kg], for the integrator.
-    CacheLineArray<double> inverseMass;
+    GappedArray<double> inverseMass;
     /// 1 / (2/5 m r^2) [1/(kg m^2)], for the integrator.
-    CacheLineArray<double> inverseInertia;
+    GappedArray<double> inverseInertia;
     /// Each particle's species.
     std::vector<SpeciesIndex> species;
     /// Each particle's persistent id (see ParticleId).

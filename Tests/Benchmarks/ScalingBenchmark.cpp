@@ -254,9 +254,11 @@ struct SettledBeds {
 std::string settledBedRecipe(const SettledBeds& settled, const RestartData& bed, std::size_t copies) {
     boost::crc_32_type grains;
     const ParticleHandler& source = bed.particles;
-    grains.process_bytes(source.position.data(), source.position.size() * sizeof(Vec3));
-    grains.process_bytes(source.velocity.data(), source.velocity.size() * sizeof(Vec3));
-    grains.process_bytes(source.angularVelocity.data(), source.angularVelocity.size() * sizeof(Vec3));
+    for (const GappedArray<Vec3>* array : {&source.position, &source.velocity, &source.angularVelocity}) {
+        for (const Vec3& value : *array) {
+            grains.process_bytes(value.data(), sizeof(Vec3));
+        }
+    }
     std::ostringstream recipe;
     recipe << "# scaling-benchmark: a tiled bed settled after tiling\n"
            << "source_particles = " << source.size() << "\nsource_step = " << bed.step

@@ -18,14 +18,15 @@ bool onCacheLine(const void* pointer) {
 }
 
 void expectArraysOnCacheLines(const ParticleHandler& particles) {
-    for (const void* array :
-         {static_cast<const void*>(particles.position.data()),
-          static_cast<const void*>(particles.velocity.data()),
-          static_cast<const void*>(particles.angularVelocity.data()),
-          static_cast<const void*>(particles.force.data()), static_cast<const void*>(particles.torque.data()),
-          static_cast<const void*>(particles.radius.data()), static_cast<const void*>(particles.mass.data()),
-          static_cast<const void*>(particles.inverseMass.data()),
-          static_cast<const void*>(particles.inverseInertia.data())}) {
+    for (const void* array : {static_cast<const void*>(particles.position.storage()),
+                              static_cast<const void*>(particles.velocity.storage()),
+                              static_cast<const void*>(particles.angularVelocity.storage()),
+                              static_cast<const void*>(particles.force.storage()),
+                              static_cast<const void*>(particles.torque.storage()),
+                              static_cast<const void*>(particles.radius.storage()),
+                              static_cast<const void*>(particles.mass.storage()),
+                              static_cast<const void*>(particles.inverseMass.storage()),
+                              static_cast<const void*>(particles.inverseInertia.storage())}) {
         EXPECT_TRUE(onCacheLine(array)) << "an array at " << array;
     }
 }
@@ -47,7 +48,7 @@ TEST(CacheLineArray, ParticleArraysStartOnACacheLineAsTheyGrowAndAreRenumbered) 
     }
     particles.permute(reversed);
     expectArraysOnCacheLines(particles);
-    EXPECT_EQ(particles.position.front(), Vec3(0.001 * 2999, 0, 0)) << "the renumbering kept the values";
+    EXPECT_EQ(particles.position[0], Vec3(0.001 * 2999, 0, 0)) << "the renumbering kept the values";
 }
 
 TEST(CacheLineArray, CopiesAndSmallArraysStartOnACacheLineToo) {

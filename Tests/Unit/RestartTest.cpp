@@ -93,8 +93,15 @@ const std::string sceneConfig = "[scene]\nparticles = 300\nboxWidth = 0.03\n";
 
 template <class T>
 bool bitwiseEqual(const T& a, const T& b) {
-    return a.size() == b.size() &&
-           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(*a.data())) == 0);
+    if (a.size() != b.size()) {
+        return false;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        if (std::memcmp(&a[i], &b[i], sizeof(a[i])) != 0) {
+            return false;
+        }
+    }
+    return true;
 }
 
 void expectSameParticles(const ParticleHandler& a, const ParticleHandler& b) {

@@ -35,8 +35,16 @@ public:
     }
 };
 
-bool sameBits(const CacheLineArray<Vec3>& a, const CacheLineArray<Vec3>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+bool sameBits(const GappedArray<Vec3>& a, const GappedArray<Vec3>& b) {
+    if (a.size() != b.size()) {
+        return false;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        if (std::memcmp(&a[i], &b[i], sizeof(Vec3)) != 0) {
+            return false;
+        }
+    }
+    return true;
 }
 
 /// Expects the particles' positions, velocities, angular velocities and forces and the walls'
@@ -570,17 +578,16 @@ TEST(QuietSteps, AMoveThatLeavesTheForcesAloneGetsTheLoopsMG) {
         };
         poison();
         handler.computeForces(particles, pour.walls(), pour.species(), pour.gravity(), 1e-5);
-        const CacheLineArray<Vec3> expectedForce = particles.force;
-        const CacheLineArray<Vec3> expectedTorque = particles.torque;
+        const GappedArray<Vec3> expectedForce = particles.force;
+        const GappedArray<Vec3> expectedTorque = particles.torque;
         poison();
-        const InteractionHandler::ParticleRangeMove standStill = [](std::size_t, std::size_t, const Vec3*) {
-            return DisplacementCheck{};
-        };
+        const InteractionHandler::ParticleRangeMove standStill =
+            [](std::size_t, std::size_t, const GappedArray<Vec3>*) { return DisplacementCheck{}; };
         handler.moveAndComputeForces(particles, pour.walls(), pour.species(), pour.gravity(), 1e-5, false,
                                      standStill, {});
         EXPECT_TRUE(sameBits(expectedForce, particles.force)) << threads << " thread(s)";
         EXPECT_TRUE(sameBits(expectedTorque, particles.torque)) << threads << " thread(s)";
-        EXPECT_LT(particles.force.front().norm(), 1.0); // not the poison
+        EXPECT_LT(particles.force[0].norm(), 1.0); // not the poison
     }
 }
 
@@ -593,7 +600,7 @@ TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
     pour.initialize();
     const std::size_t n = pour.particles().size();
     std::vector<int> moves(n, 0), kicks(n, 0), kicksAndMoves(n, 0);
-    auto move = [&](std::size_t begin, std::size_t end, const Vec3*) {
+    auto move = [&](std::size_t begin, std::size_t end, const GappedArray<Vec3>*) {
         for (std::size_t i = begin; i < end; ++i) {
             ++moves[i];
         }
@@ -605,7 +612,7 @@ TEST(QuietSteps, TheForceLoopMovesEveryParticleOnceForTheNextStep) {
         }
     };
     const InteractionHandler::ParticleRangeMove kickAndMove = [&](std::size_t begin, std::size_t end,
-                                                                  const Vec3*) {
+                                                                  const GappedArray<Vec3>*) {
         for (std::size_t i = begin; i < end; ++i) {
             ++kicksAndMoves[i];
         }

@@ -26,15 +26,23 @@ ParticleHandler randomParticles(std::size_t count) {
     for (std::size_t i = 0; i < count; ++i) {
         particles.add(randomVector(0.01), random.uniform(2e-3, 3e-3), 0, 2500.0, randomVector(0.5),
                       randomVector(10.0));
-        particles.force.back() = randomVector(1e-3);
-        particles.torque.back() = randomVector(1e-6);
+        particles.force[i] = randomVector(1e-3);
+        particles.torque[i] = randomVector(1e-6);
     }
     return particles;
 }
 
 /// True if the two arrays hold the same bits.
-bool sameBits(const CacheLineArray<Vec3>& a, const CacheLineArray<Vec3>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+bool sameBits(const GappedArray<Vec3>& a, const GappedArray<Vec3>& b) {
+    if (a.size() != b.size()) {
+        return false;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        if (std::memcmp(&a[i], &b[i], sizeof(Vec3)) != 0) {
+            return false;
+        }
+    }
+    return true;
 }
 
 } // namespace
@@ -49,8 +57,8 @@ TEST(VelocityVerlet, MoveThatStartsTheForcesGivesTheBitsOfTheMoveAndThenMG) {
         for (const bool measure : {false, true}) {
             ParticleHandler plain = randomParticles(64);
             ParticleHandler fused = plain;
-            const CacheLineArray<Vec3> reference = plain.position; // some positions to measure from
-            const Vec3* from = measure ? reference.data() : nullptr;
+            const GappedArray<Vec3> reference = plain.position; // some positions to measure from
+            const GappedArray<Vec3>* from = measure ? &reference : nullptr;
             const DisplacementCheck plainMoved =
                 kickAndDriftParticleRange(plain, halfTimeStep, timeStep, rotation, begin, end, from);
             for (std::size_t i = begin; i < end; ++i) {
