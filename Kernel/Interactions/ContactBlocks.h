@@ -206,8 +206,12 @@ struct WallContactBlock {
 struct RowParticle {
     /// Reads particle i.
     RowParticle(const ParticleHandler& particles, std::uint32_t i)
-        : index(i), radius(particles.radius[i]), velocity(particles.velocity[i]),
-          angularVelocity(particles.angularVelocity[i]), species(particles.species[i]) {}
+        : RowParticle(particles, i, particles.gapIndexMap()(i)) {}
+    /// Reads particle i, stored at `stored` (ParticleHandler::gapIndexMap).
+    RowParticle(const ParticleHandler& particles, std::uint32_t i, std::size_t stored)
+        : index(i), radius(particles.radius.storage()[stored]),
+          velocity(particles.velocity.storage()[stored]),
+          angularVelocity(particles.angularVelocity.storage()[stored]), species(particles.species[i]) {}
     std::uint32_t index;  ///< i
     double radius;        ///< r_i
     Vec3 velocity;        ///< v_i
@@ -216,25 +220,26 @@ struct RowParticle {
 };
 
 /// Appends the touching pair (i, j), entry e of the neighbour list with reduced mass `reducedMass`
-/// and spring `spring`, to the block. `separation` is x_i - x_j as the caller's touch test computed
-/// it. With a `commonLaw` (the law of every pair: all particles of one species), the pair's law
-/// is not looked up; the block is then evaluated with that law.
+/// and spring `spring`, to the block; j is stored at `storedJ` (ParticleHandler::gapIndexMap). `separation`
+/// is x_i - x_j as the caller's touch test computed it. With a `commonLaw` (the law of every pair: all
+/// particles of one species), the pair's law is not looked up; the block is then evaluated with that law.
 template <bool Friction>
 [[gnu::always_inline]] inline void
 appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesHandler& species,
            const LinearViscoelasticFrictionLaw* commonLaw, const RowParticle& first, std::uint32_t j,
-           std::uint32_t e, const Vec3& separation, double reducedMass, const Vec3& spring) {
+           std::size_t storedJ, std::uint32_t e, const Vec3& separation, double reducedMass,
+           const Vec3& spring) {
     stagePair(b, first.index, j, e, separation);
     const std::size_t k = b.count++;
     b.radiusI[k] = first.radius;
-    b.radiusJ[k] = particles.radius[j];
+    b.radiusJ[k] = particles.radius.storage()[storedJ];
     b.reducedMass[k] = reducedMass;
-    const Vec3& vj = particles.velocity[j];
+    const Vec3& vj = particles.velocity.storage()[storedJ];
     b.velocityDifferenceX[k] = first.velocity.x() - vj.x();
     b.velocityDifferenceY[k] = first.velocity.y() - vj.y();
     b.velocityDifferenceZ[k] = first.velocity.z() - vj.z();
     if constexpr (Friction) {
-        const Vec3& wj = particles.angularVelocity[j];
+        const Vec3& wj = particles.angularVelocity.storage()[storedJ];
         b.angularVelocityIX[k] = first.angularVelocity.x();
         b.angularVelocityIY[k] = first.angularVelocity.y();
         b.angularVelocityIZ[k] = first.angularVelocity.z();
@@ -393,19 +398,20 @@ appendWallContact(WallContactBlock& b, const ParticleHandler& particles, const S
     b.particle[k] = i;
     b.entry[k] = e;
     b.overlap[k] = overlap;
-    const Vec3& x = particles.position[i];
+    const std::size_t stored = particles.gapIndexMap()(i);
+    const Vec3& x = particles.position.storage()[stored];
     b.positionX[k] = x.x();
     b.positionY[k] = x.y();
     b.positionZ[k] = x.z();
-    b.radius[k] = particles.radius[i];
-    b.mass[k] = particles.mass[i];
-    const Vec3& v = particles.velocity[i];
+    b.radius[k] = particles.radius.storage()[stored];
+    b.mass[k] = particles.mass.storage()[stored];
+    const Vec3& v = particles.velocity.storage()[stored];
     const Vec3& wallVelocity = wall.velocity();
     b.velocityDifferenceX[k] = v.x() - wallVelocity.x();
     b.velocityDifferenceY[k] = v.y() - wallVelocity.y();
     b.velocityDifferenceZ[k] = v.z() - wallVelocity.z();
     if constexpr (Friction) {
-        const Vec3& w = particles.angularVelocity[i];
+        const Vec3& w = particles.angularVelocity.storage()[stored];
         b.angularVelocityX[k] = w.x();
         b.angularVelocityY[k] = w.y();
         b.angularVelocityZ[k] = w.z();
@@ -423,12 +429,15 @@ appendWallContact(WallContactBlock& b, const ParticleHandler& particles, const S
 template <bool Friction>
 [[gnu::always_inline]] inline void addWallBlock(WallContactBlock& b, ParticleHandler& particles,
                                                 Vec3* springs, WallBlockAccumulator& wallSums) {
+    Vec3* const force = particles.force.storage();
+    Vec3* const torque = particles.torque.storage();
+    const GapIndexMap stored = particles.gapIndexMap();
     for (std::size_t k = 0; k < b.count; ++k) {
         const std::uint32_t i = b.particle[k];
         const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
-        particles.force[i] += f;
+        force[stored(i)] += f;
         if constexpr (Friction) {
-            particles.torque[i] += Vec3(b.torqueX[k], b.torqueY[k], b.torqueZ[k]);
+            torque[stored(i)] += Vec3(b.torqueX[k], b.torqueY[k], b.torqueZ[k]);
             springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
         }
         wallSums.subtract(i, f, Vec3(b.wallTorqueX[k], b.wallTorqueY[k], b.wallTorqueZ[k]));

@@ -285,9 +285,10 @@ void countArray(InteractionHandler::ArrayBytes& bytes, const Vector& array) {
     bytes.used += array.size() * sizeof(typename Vector::value_type);
     bytes.held += array.capacity() * sizeof(typename Vector::value_type);
 }
+// An open gap counts as used: it is there by design (Math/GappedArray.h), not room to grow.
 template <class T>
 void countArray(InteractionHandler::ArrayBytes& bytes, const GappedArray<T>& array) {
-    bytes.used += array.size() * sizeof(T);
+    bytes.used += array.storedBytes();
     bytes.held += array.capacityBytes();
 }
 } // namespace
@@ -353,6 +354,7 @@ void InteractionHandler::computeForcesOnOneThread(ParticleHandler& particles, Wa
                                                   const SpeciesHandler& species, const Vec3& gravity,
                                                   double timeStep, const ParticleRangeAction& afterForces,
                                                   const ParticleRangeMove* kickAndMoveAhead) {
+    moveParticleGapTo(particles, particles.size());
     if (species.anyFriction()) {
         computeForcesInChunks<true>(particles, walls, species, gravity, timeStep, afterForces,
                                     kickAndMoveAhead);
@@ -397,6 +399,7 @@ void InteractionHandler::moveAndComputeForces(ParticleHandler& particles, WallHa
 DisplacementCheck InteractionHandler::moveAndUpdateLists(ParticleHandler& particles, const WallHandler& walls,
                                                          double timeStep, bool renumber,
                                                          const ParticleRangeMove& move) {
+    moveParticleGapTo(particles, particles.size()); // one thread walks the arrays whole
     // A move done ahead, by the last step's force loop, bounds the displacements from the speeds;
     // a move done here measures them.
     const bool measured = !movedAhead_;
@@ -570,21 +573,23 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
     const auto [position, radius, stored, rowStart, partner, spring, reducedMass, commonLaw] =
         rowLoopArrays(particles, species);
     for (std::uint32_t i = begin; i < end; ++i) {
-        const Vec3 xi = position[stored(i)];
-        const RowParticle row(particles, i);
+        const std::size_t storedI = stored(i);
+        const Vec3 xi = position[storedI];
+        const RowParticle row(particles, i, storedI);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
             const std::uint32_t j = partner[e];
-            const Vec3 separation = xi - position[stored(j)];
+            const std::size_t storedJ = stored(j);
+            const Vec3 separation = xi - position[storedJ];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[stored(j)];
+            const double radiusSum = row.radius + radius[storedJ];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
                     forgetSpring(spring[e]); // an open contact forgets
                 }
                 continue;
             }
-            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, reducedMass[e],
-                                 spring[e]);
+            appendPair<Friction>(block, particles, species, commonLaw, row, j, storedJ, e, separation,
+                                 reducedMass[e], spring[e]);
             if (block.full()) {
                 evaluatePairs<Friction>(block, commonLaw, particles, timeStep, spring);
             }

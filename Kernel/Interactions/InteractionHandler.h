@@ -188,7 +188,7 @@ public:
 
     /// Bytes of the arrays the handler keeps from one rebuild to the next.
     struct ArrayBytes {
-        std::size_t used = 0; ///< by their elements
+        std::size_t used = 0; ///< by their elements (and the positions' gap, if open)
         std::size_t held = 0; ///< by their capacity
     };
     /// The per-pair and per-particle arrays kept between steps: the pair and wall lists with their
@@ -426,6 +426,15 @@ private:
                                    const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                    unsigned team, const ThreadStepEnds& ends);
     void buildIncomingIndex(std::size_t particleCount);
+    /// Moves the gap of the particle arrays and of the positions at the last build to `split`
+    /// (size() closes it): two threads' ranges meet there (Math/GappedArray.h). The one-thread
+    /// loops walk the arrays whole and close it first.
+    void moveParticleGapTo(ParticleHandler& particles, std::size_t split) {
+        particles.moveGapTo(split);
+        if (positionAtBuild_.size() == particles.size()) {
+            positionAtBuild_.moveGapTo(split);
+        }
+    }
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     /// What a loop over list rows reads, as pointers its caller keeps in locals: stores into the
     /// contact blocks then do not make the compiler reload them for every pair.

@@ -164,7 +164,9 @@ void InteractionHandler::computeForcesInParallel(
         }
         // The job's ranges, which hold until the balancer next moves the shares.
         prepareParallelBuffers(particles, walls, Friction);
-        balancer_.ranges(particles.size(), teams);
+        const std::vector<std::int64_t>& jobRanges = balancer_.ranges(particles.size(), teams);
+        // Two ranges apart in memory (Math/GappedArray.h); more keep the arrays whole.
+        moveParticleGapTo(particles, teams == 2 ? static_cast<std::size_t>(jobRanges[1]) : particles.size());
         const std::uint64_t jobSteps = std::min(steps - done, balancer_.stepsBeforeUpdate());
         ++forcePass_; // the number the threads' signals are raised for in this step
         for (ForceScratch& scratch : scratch_) {
@@ -430,13 +432,15 @@ void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const Sp
         if (crossingStart == rowStart[i + 1] || partner[crossingStart] >= end) {
             continue;
         }
-        const Vec3 xi = position[stored(i)];
-        const RowParticle row(particles, i);
+        const std::size_t storedI = stored(i);
+        const Vec3 xi = position[storedI];
+        const RowParticle row(particles, i, storedI);
         for (std::uint32_t e = crossingStart; e < rowStart[i + 1] && partner[e] < end; ++e) {
             const std::uint32_t j = partner[e];
-            const Vec3 separation = xi - position[stored(j)];
+            const std::size_t storedJ = stored(j);
+            const Vec3 separation = xi - position[storedJ];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[stored(j)];
+            const double radiusSum = row.radius + radius[storedJ];
             const bool touching = distanceSquared < radiusSum * radiusSum;
             pairTouching[e] = touching ? 1 : 0;
             if (!touching) {
@@ -445,8 +449,8 @@ void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const Sp
                 }
                 continue;
             }
-            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, reducedMass[e],
-                                 spring[e]);
+            appendPair<Friction>(block, particles, species, commonLaw, row, j, storedJ, e, separation,
+                                 reducedMass[e], spring[e]);
             if (block.full()) {
                 storeBlock();
             }
@@ -557,8 +561,9 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
             waitForBuffers();
         }
         const auto i = static_cast<std::uint32_t>(index);
-        const Vec3 xi = position[stored(i)];
-        const RowParticle row(particles, i);
+        const std::size_t storedI = stored(i);
+        const Vec3 xi = position[storedI];
+        const RowParticle row(particles, i, storedI);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
             const std::uint32_t j = partner[e];
             if (j >= bufferedFrom) {
@@ -577,9 +582,10 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                 }
                 continue;
             }
-            const Vec3 separation = xi - position[stored(j)];
+            const std::size_t storedJ = stored(j);
+            const Vec3 separation = xi - position[storedJ];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[stored(j)];
+            const double radiusSum = row.radius + radius[storedJ];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
                     forgetSpring(spring[e]);
@@ -587,8 +593,8 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                 continue;
             }
             block.updatesPartner[block.count] = 1;
-            appendPair<Friction>(block, particles, species, commonLaw, row, j, e, separation, reducedMass[e],
-                                 spring[e]);
+            appendPair<Friction>(block, particles, species, commonLaw, row, j, storedJ, e, separation,
+                                 reducedMass[e], spring[e]);
             if (block.full()) {
                 addBlock();
             }

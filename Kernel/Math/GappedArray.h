@@ -187,6 +187,7 @@ public:
             return;
         }
         if (!gapOpen()) {
+            storage_.reserve(size_ + gapElements); // exactly: a resize alone could double the capacity
             storage_.resize(size_ + gapElements);
             std::move_backward(storage_.begin() + static_cast<std::ptrdiff_t>(split),
                                storage_.begin() + static_cast<std::ptrdiff_t>(size_), storage_.end());
@@ -247,7 +248,9 @@ public:
         std::swap(size_, other.size_);
         std::swap(map_, other.map_);
     }
-    /// The bytes the storage holds (capacity, the gap included).
+    /// The bytes the elements and an open gap take.
+    std::size_t storedBytes() const { return storage_.size() * sizeof(T); }
+    /// The bytes the storage holds (its capacity, the gap included).
     std::size_t capacityBytes() const { return storage_.capacity() * sizeof(T); }
 
 private:

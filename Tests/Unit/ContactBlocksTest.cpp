@@ -91,10 +91,10 @@ TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
                             1.0 / (particles.inverseMass[i] + particles.inverseMass[i + 1]);
                         if (friction) {
                             appendPair<true>(block, particles, species, nullptr, RowParticle(particles, i),
-                                             i + 1, e, separation, reducedMass, blockSprings[k]);
+                                             i + 1, i + 1, e, separation, reducedMass, blockSprings[k]);
                         } else {
                             appendPair<false>(block, particles, species, nullptr, RowParticle(particles, i),
-                                              i + 1, e, separation, reducedMass, blockSprings[k]);
+                                              i + 1, i + 1, e, separation, reducedMass, blockSprings[k]);
                         }
                     }
                     evaluatePairBlock(block, nullptr, friction, dt);
