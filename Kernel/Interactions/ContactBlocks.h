@@ -14,6 +14,7 @@
 
 #include "Interactions/WallBlockSums.h"
 #include "Particles/ParticleHandler.h"
+#include "Particles/ParticleSide.h"
 #include "Species/SpeciesHandler.h"
 #include "Walls/InfiniteWall.h"
 
@@ -204,14 +205,10 @@ struct WallContactBlock {
 
 /// What a pair needs of its first particle i, read once for its whole row of partners.
 struct RowParticle {
-    /// Reads particle i.
-    RowParticle(const ParticleHandler& particles, std::uint32_t i)
-        : RowParticle(particles, i, particles.gapIndexMap()(i)) {}
-    /// Reads particle i, stored at `stored` (ParticleHandler::gapIndexMap).
-    RowParticle(const ParticleHandler& particles, std::uint32_t i, std::size_t stored)
-        : index(i), radius(particles.radius.storage()[stored]),
-          velocity(particles.velocity.storage()[stored]),
-          angularVelocity(particles.angularVelocity.storage()[stored]), species(particles.species[i]) {}
+    /// Reads particle i from its side of the arrays (Particles/ParticleSide.h).
+    RowParticle(const ParticleSide& side, std::uint32_t i)
+        : index(i), radius(side.radius[i]), velocity(side.velocity[i]),
+          angularVelocity(side.angularVelocity[i]), species(side.species[i]) {}
     std::uint32_t index;  ///< i
     double radius;        ///< r_i
     Vec3 velocity;        ///< v_i
@@ -220,26 +217,25 @@ struct RowParticle {
 };
 
 /// Appends the touching pair (i, j), entry e of the neighbour list with reduced mass `reducedMass`
-/// and spring `spring`, to the block; j is stored at `storedJ` (ParticleHandler::gapIndexMap). `separation`
+/// and spring `spring`, to the block; j is read from `partners`, its side of the arrays. `separation`
 /// is x_i - x_j as the caller's touch test computed it. With a `commonLaw` (the law of every pair: all
 /// particles of one species), the pair's law is not looked up; the block is then evaluated with that law.
 template <bool Friction>
 [[gnu::always_inline]] inline void
-appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesHandler& species,
+appendPair(PairContactBlock& b, const ParticleSide& partners, const SpeciesHandler& species,
            const LinearViscoelasticFrictionLaw* commonLaw, const RowParticle& first, std::uint32_t j,
-           std::size_t storedJ, std::uint32_t e, const Vec3& separation, double reducedMass,
-           const Vec3& spring) {
+           std::uint32_t e, const Vec3& separation, double reducedMass, const Vec3& spring) {
     stagePair(b, first.index, j, e, separation);
     const std::size_t k = b.count++;
     b.radiusI[k] = first.radius;
-    b.radiusJ[k] = particles.radius.storage()[storedJ];
+    b.radiusJ[k] = partners.radius[j];
     b.reducedMass[k] = reducedMass;
-    const Vec3& vj = particles.velocity.storage()[storedJ];
+    const Vec3& vj = partners.velocity[j];
     b.velocityDifferenceX[k] = first.velocity.x() - vj.x();
     b.velocityDifferenceY[k] = first.velocity.y() - vj.y();
     b.velocityDifferenceZ[k] = first.velocity.z() - vj.z();
     if constexpr (Friction) {
-        const Vec3& wj = particles.angularVelocity.storage()[storedJ];
+        const Vec3& wj = partners.angularVelocity[j];
         b.angularVelocityIX[k] = first.angularVelocity.x();
         b.angularVelocityIY[k] = first.angularVelocity.y();
         b.angularVelocityIZ[k] = first.angularVelocity.z();
@@ -251,7 +247,7 @@ appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesH
         b.springZ[k] = spring.z();
     }
     if (commonLaw == nullptr) {
-        b.law.laws[k] = &species.pairLaw(first.species, particles.species[j]);
+        b.law.laws[k] = &species.pairLaw(first.species, partners.species[j]);
     }
 }
 
@@ -259,21 +255,19 @@ appendPair(PairContactBlock& b, const ParticleHandler& particles, const SpeciesH
 /// torque to j), stores the springs back into `springs` (the list's, by entry), and empties it.
 /// With SomePartnersElsewhere, slots whose updatesPartner is 0 add nothing to j.
 template <bool Friction, bool SomePartnersElsewhere = false>
-[[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, ParticleHandler& particles,
+[[gnu::always_inline]] inline void addPairBlock(PairContactBlock& b, const ParticleSide& side,
                                                 Vec3* springs) {
-    Vec3* force = particles.force.storage();
-    Vec3* torque = particles.torque.storage();
-    const GapIndexMap stored = particles.gapIndexMap();
+    Vec3* force = side.force;
+    Vec3* torque = side.torque;
     // Consecutive contacts mostly share i (a row of the list): its sums stay in registers while
     // they do, and are added in the same order as one at a time (no j of the row equals i).
     std::size_t k = 0;
     while (k < b.count) {
-        const std::uint32_t first = b.first[k];
-        const std::size_t i = stored(first);
+        const std::uint32_t i = b.first[k];
         Vec3 forceOnI = force[i];
         Vec3 torqueOnI = torque[i];
-        for (; k < b.count && b.first[k] == first; ++k) {
-            const std::size_t j = stored(b.second[k]);
+        for (; k < b.count && b.first[k] == i; ++k) {
+            const std::uint32_t j = b.second[k];
             const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
             forceOnI += f;
             if constexpr (Friction) {
@@ -325,24 +319,23 @@ template <bool Friction, bool SomePartnersElsewhere = false>
 /// radii, the list's reduced masses, velocities, with friction the angular velocities and the
 /// stored springs, and each pair's law, or `commonLaw` for all if it is not null.
 template <bool Friction>
-inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particles,
-                             const SpeciesHandler& species, const LinearViscoelasticFrictionLaw* commonLaw,
-                             const double* reducedMass, const Vec3* springs) {
-    const Vec3* const velocity = particles.velocity.storage();
-    const Vec3* const angularVelocity = particles.angularVelocity.storage();
-    const double* const radius = particles.radius.storage();
-    const GapIndexMap stored = particles.gapIndexMap();
-    const SpeciesIndex* const speciesOf = particles.species.data();
+inline void gatherPairInputs(PairContactBlock& b, const ParticleSide& side, const SpeciesHandler& species,
+                             const LinearViscoelasticFrictionLaw* commonLaw, const double* reducedMass,
+                             const Vec3* springs) {
+    const Vec3* const velocity = side.velocity;
+    const Vec3* const angularVelocity = side.angularVelocity;
+    const double* const radius = side.radius;
+    const SpeciesIndex* const speciesOf = side.species;
     // Two contacts at a time: each array gets one 16-byte store for both instead of two 8-byte
     // ones (the gather is bound by its stores). With an odd count, the lane after the last
     // contact gets a copy of it, which nothing reads.
     const std::size_t count = b.count;
     for (std::size_t k = 0; k < count; k += 2) {
         const std::size_t k1 = k + 1 < count ? k + 1 : k; // an odd count: lane k twice
-        const std::size_t i0 = stored(b.first[k]);
-        const std::size_t j0 = stored(b.second[k]);
-        const std::size_t i1 = stored(b.first[k1]);
-        const std::size_t j1 = stored(b.second[k1]);
+        const std::uint32_t i0 = b.first[k];
+        const std::uint32_t j0 = b.second[k];
+        const std::uint32_t i1 = b.first[k1];
+        const std::uint32_t j1 = b.second[k1];
         storeTwoLanes(b.radiusI, k, radius[i0], radius[i1]);
         storeTwoLanes(b.radiusJ, k, radius[j0], radius[j1]);
         storeTwoLanes(b.reducedMass, k, reducedMass[b.entry[k]], reducedMass[b.entry[k1]]);
@@ -366,14 +359,13 @@ inline void gatherPairInputs(PairContactBlock& b, const ParticleHandler& particl
 /// addPairBlock contact by contact: the same sums in the same order, without keeping a row's sums
 /// in registers, so without a branch on where a row ends.
 template <bool Friction>
-[[gnu::always_inline]] inline void addPairBlockContactByContact(PairContactBlock& b,
-                                                                ParticleHandler& particles, Vec3* springs) {
-    Vec3* force = particles.force.storage();
-    Vec3* torque = particles.torque.storage();
-    const GapIndexMap stored = particles.gapIndexMap();
+[[gnu::always_inline]] inline void addPairBlockContactByContact(PairContactBlock& b, const ParticleSide& side,
+                                                                Vec3* springs) {
+    Vec3* force = side.force;
+    Vec3* torque = side.torque;
     for (std::size_t k = 0; k < b.count; ++k) {
-        const std::size_t i = stored(b.first[k]);
-        const std::size_t j = stored(b.second[k]);
+        const std::uint32_t i = b.first[k];
+        const std::uint32_t j = b.second[k];
         const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
         force[i] += f;
         force[j] -= f;
@@ -391,27 +383,26 @@ template <bool Friction>
 /// the contact's law is not looked up.
 template <bool Friction>
 [[gnu::always_inline]] inline void
-appendWallContact(WallContactBlock& b, const ParticleHandler& particles, const SpeciesHandler& species,
+appendWallContact(WallContactBlock& b, const ParticleSide& side, const SpeciesHandler& species,
                   const InfiniteWall& wall, const LinearViscoelasticFrictionLaw* commonLaw, std::uint32_t i,
                   std::uint32_t e, double overlap, const Vec3& spring) {
     const std::size_t k = b.count++;
     b.particle[k] = i;
     b.entry[k] = e;
     b.overlap[k] = overlap;
-    const std::size_t stored = particles.gapIndexMap()(i);
-    const Vec3& x = particles.position.storage()[stored];
+    const Vec3& x = side.position[i];
     b.positionX[k] = x.x();
     b.positionY[k] = x.y();
     b.positionZ[k] = x.z();
-    b.radius[k] = particles.radius.storage()[stored];
-    b.mass[k] = particles.mass.storage()[stored];
-    const Vec3& v = particles.velocity.storage()[stored];
+    b.radius[k] = side.radius[i];
+    b.mass[k] = side.mass[i];
+    const Vec3& v = side.velocity[i];
     const Vec3& wallVelocity = wall.velocity();
     b.velocityDifferenceX[k] = v.x() - wallVelocity.x();
     b.velocityDifferenceY[k] = v.y() - wallVelocity.y();
     b.velocityDifferenceZ[k] = v.z() - wallVelocity.z();
     if constexpr (Friction) {
-        const Vec3& w = particles.angularVelocity.storage()[stored];
+        const Vec3& w = side.angularVelocity[i];
         b.angularVelocityX[k] = w.x();
         b.angularVelocityY[k] = w.y();
         b.angularVelocityZ[k] = w.z();
@@ -420,24 +411,23 @@ appendWallContact(WallContactBlock& b, const ParticleHandler& particles, const S
         b.springZ[k] = spring.z();
     }
     if (commonLaw == nullptr) {
-        b.law.laws[k] = &species.pairLaw(particles.species[i], wall.species());
+        b.law.laws[k] = &species.pairLaw(side.species[i], wall.species());
     }
 }
 
 /// Adds an evaluated wall block to its particles in block order, hands the wall's shares to the
 /// wall's block sums (WallBlockSums.h), stores the springs back, and empties it.
 template <bool Friction>
-[[gnu::always_inline]] inline void addWallBlock(WallContactBlock& b, ParticleHandler& particles,
-                                                Vec3* springs, WallBlockAccumulator& wallSums) {
-    Vec3* const force = particles.force.storage();
-    Vec3* const torque = particles.torque.storage();
-    const GapIndexMap stored = particles.gapIndexMap();
+[[gnu::always_inline]] inline void addWallBlock(WallContactBlock& b, const ParticleSide& side, Vec3* springs,
+                                                WallBlockAccumulator& wallSums) {
+    Vec3* const force = side.force;
+    Vec3* const torque = side.torque;
     for (std::size_t k = 0; k < b.count; ++k) {
         const std::uint32_t i = b.particle[k];
         const Vec3 f(b.forceX[k], b.forceY[k], b.forceZ[k]);
-        force[stored(i)] += f;
+        force[i] += f;
         if constexpr (Friction) {
-            torque[stored(i)] += Vec3(b.torqueX[k], b.torqueY[k], b.torqueZ[k]);
+            torque[i] += Vec3(b.torqueX[k], b.torqueY[k], b.torqueZ[k]);
             springs[b.entry[k]] = Vec3(b.springX[k], b.springY[k], b.springZ[k]);
         }
         wallSums.subtract(i, f, Vec3(b.wallTorqueX[k], b.wallTorqueY[k], b.wallTorqueZ[k]));
@@ -460,14 +450,14 @@ void evaluateWallBlock(WallContactBlock& block, const InfiniteWall& wall,
 /// Evaluates a block of wall contacts (if it holds any) and adds it (addWallBlock). `commonLaw`:
 /// as for appendWallContact.
 template <bool Friction>
-void evaluateAndAddWallBlock(WallContactBlock& block, ParticleHandler& particles, const InfiniteWall& wall,
+void evaluateAndAddWallBlock(WallContactBlock& block, const ParticleSide& side, const InfiniteWall& wall,
                              const LinearViscoelasticFrictionLaw* commonLaw, Vec3* springs,
                              WallBlockAccumulator& wallSums, double timeStep) {
     if (block.count == 0) {
         return;
     }
     evaluateWallBlock(block, wall, commonLaw, Friction, timeStep);
-    addWallBlock<Friction>(block, particles, springs, wallSums);
+    addWallBlock<Friction>(block, side, springs, wallSums);
 }
 
 } // namespace janssen

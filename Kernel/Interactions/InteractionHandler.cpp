@@ -45,12 +45,12 @@ private:
 /// as for evaluatePairBlock.
 template <bool Friction>
 void evaluatePairs(PairContactBlock& block, const LinearViscoelasticFrictionLaw* commonLaw,
-                   ParticleHandler& particles, double timeStep, Vec3* springs) {
+                   const ParticleSide& side, double timeStep, Vec3* springs) {
     if (block.count == 0) {
         return;
     }
     evaluatePairBlock(block, commonLaw, Friction, timeStep);
-    addPairBlock<Friction>(block, particles, springs);
+    addPairBlock<Friction>(block, side, springs);
 }
 
 } // namespace
@@ -570,32 +570,33 @@ void InteractionHandler::computePairForcesOfRows(ParticleHandler& particles, con
     PairContactBlock& block = scratch_.front().pairs;
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
-    const auto [position, radius, stored, rowStart, partner, spring, reducedMass, commonLaw] =
-        rowLoopArrays(particles, species);
+    const auto [rowStart, partner, spring, reducedMass, commonLaw] = rowLoopArrays(species);
+    // The rows' partners lie above them, within the arrays' side of the rows (ParticleSide.h).
+    const ParticleSide side = particleSide(particles, begin, end);
+    const Vec3* const position = side.position;
+    const double* const radius = side.radius;
     for (std::uint32_t i = begin; i < end; ++i) {
-        const std::size_t storedI = stored(i);
-        const Vec3 xi = position[storedI];
-        const RowParticle row(particles, i, storedI);
+        const Vec3 xi = position[i];
+        const RowParticle row(side, i);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
             const std::uint32_t j = partner[e];
-            const std::size_t storedJ = stored(j);
-            const Vec3 separation = xi - position[storedJ];
+            const Vec3 separation = xi - position[j];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[storedJ];
+            const double radiusSum = row.radius + radius[j];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
                     forgetSpring(spring[e]); // an open contact forgets
                 }
                 continue;
             }
-            appendPair<Friction>(block, particles, species, commonLaw, row, j, storedJ, e, separation,
-                                 reducedMass[e], spring[e]);
+            appendPair<Friction>(block, side, species, commonLaw, row, j, e, separation, reducedMass[e],
+                                 spring[e]);
             if (block.full()) {
-                evaluatePairs<Friction>(block, commonLaw, particles, timeStep, spring);
+                evaluatePairs<Friction>(block, commonLaw, side, timeStep, spring);
             }
         }
     }
-    evaluatePairs<Friction>(block, commonLaw, particles, timeStep, spring);
+    evaluatePairs<Friction>(block, commonLaw, side, timeStep, spring);
 }
 
 // The pairs of the rows [begin, end), without a branch on the data: a settled bed presents the
@@ -615,9 +616,10 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
                                                      PairContactBlock& block) {
     block.count = 0;
     // Local pointers: the block's stores cannot then make the compiler reload them every pair.
-    const Vec3* const position = particles.position.storage();
-    const double* const radius = particles.radius.storage();
-    const GapIndexMap stored = particles.gapIndexMap();
+    // The rows' partners lie above them, within the arrays' side of the rows (ParticleSide.h).
+    const ParticleSide side = particleSide(particles, begin, end);
+    const Vec3* const position = side.position;
+    const double* const radius = side.radius;
     const std::uint32_t* const owner = pairs_.owner.data();
     const std::uint32_t* const partner = pairs_.partner.data();
     Vec3* const spring = pairs_.spring.data();
@@ -627,20 +629,18 @@ void InteractionHandler::computePairForcesBranchFree(ParticleHandler& particles,
     std::size_t staged = 0;
     auto evaluateBlock = [&] {
         block.count = staged;
-        gatherPairInputs<Friction>(block, particles, species, commonLaw, pairs_.reducedMass.data(), spring);
+        gatherPairInputs<Friction>(block, side, species, commonLaw, pairs_.reducedMass.data(), spring);
         evaluatePairBlock(block, commonLaw, Friction, timeStep);
-        addPairBlockContactByContact<Friction>(block, particles, spring);
+        addPairBlockContactByContact<Friction>(block, side, spring);
         staged = 0;
     };
     const std::uint32_t last = pairs_.rowStart[end];
     for (std::uint32_t e = pairs_.rowStart[begin]; e < last; ++e) {
         const std::uint32_t i = owner[e];
         const std::uint32_t j = partner[e];
-        const std::size_t storedI = stored(i);
-        const std::size_t storedJ = stored(j);
-        const Vec3 separation = position[storedI] - position[storedJ];
+        const Vec3 separation = position[i] - position[j];
         const double distanceSquared = separation.squaredNorm();
-        const double radiusSum = radius[storedI] + radius[storedJ];
+        const double radiusSum = radius[i] + radius[j];
         const bool touching = !(distanceSquared >= radiusSum * radiusSum);
         stagePairAt(block, staged, i, j, e, separation);
         if constexpr (Friction) {
@@ -663,6 +663,7 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
                                                   const SpeciesHandler& species, double timeStep,
                                                   std::uint32_t begin, std::uint32_t end,
                                                   WallContactBlock& block) {
+    const ParticleSide side = particleSide(particles, begin, end);
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
         const InfiniteWall& wall = walls[wi];
         WallCandidateList& list = wallLists_[wi];
@@ -673,21 +674,21 @@ void InteractionHandler::computeWallForcesOfRange(ParticleHandler& particles, co
         block.count = 0;
         for (std::size_t k = first; k < list.particle.size() && list.particle[k] < end; ++k) {
             const std::uint32_t i = list.particle[k];
-            const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
+            const double overlap = side.radius[i] - wall.distance(side.position[i]);
             if (overlap <= 0.0) {
                 if constexpr (Friction) {
                     forgetSpring(list.spring[k]);
                 }
                 continue;
             }
-            appendWallContact<Friction>(block, particles, species, wall, commonLaw, i,
+            appendWallContact<Friction>(block, side, species, wall, commonLaw, i,
                                         static_cast<std::uint32_t>(k), overlap, list.spring[k]);
             if (block.full()) {
-                evaluateAndAddWallBlock<Friction>(block, particles, wall, commonLaw, list.spring.data(),
-                                                  wallSums, timeStep);
+                evaluateAndAddWallBlock<Friction>(block, side, wall, commonLaw, list.spring.data(), wallSums,
+                                                  timeStep);
             }
         }
-        evaluateAndAddWallBlock<Friction>(block, particles, wall, commonLaw, list.spring.data(), wallSums,
+        evaluateAndAddWallBlock<Friction>(block, side, wall, commonLaw, list.spring.data(), wallSums,
                                           timeStep);
         wallSums.finish();
     }

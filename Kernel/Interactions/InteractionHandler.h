@@ -434,24 +434,25 @@ private:
         if (positionAtBuild_.size() == particles.size()) {
             positionAtBuild_.moveGapTo(split);
         }
+        const std::size_t splitBlock = split < particles.size() ? split / wallSumBlock : 0;
+        for (WallBlockSums& sums : wallSums_) {
+            sums.block.moveGapTo(split < particles.size() ? splitBlock : sums.block.size());
+        }
     }
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
     /// What a loop over list rows reads, as pointers its caller keeps in locals: stores into the
     /// contact blocks then do not make the compiler reload them for every pair.
+    /// (The particles' arrays come from their side: Particles/ParticleSide.h.)
     struct RowLoopArrays {
-        const Vec3* position; ///< the storage: particle i at position[stored(i)]
-        const double* radius; ///< the storage: particle i at radius[stored(i)]
-        GapIndexMap stored;
         const std::uint32_t* rowStart;
         const std::uint32_t* partner;
         Vec3* spring;
         const double* reducedMass;
         const LinearViscoelasticFrictionLaw* commonLaw; ///< see commonPairLaw
     };
-    RowLoopArrays rowLoopArrays(const ParticleHandler& particles, const SpeciesHandler& species) {
-        return {particles.position.storage(), particles.radius.storage(), particles.gapIndexMap(),
-                pairs_.rowStart.data(),       pairs_.partner.data(),      pairs_.spring.data(),
-                pairs_.reducedMass.data(),    commonPairLaw(species)};
+    RowLoopArrays rowLoopArrays(const SpeciesHandler& species) {
+        return {pairs_.rowStart.data(), pairs_.partner.data(), pairs_.spring.data(),
+                pairs_.reducedMass.data(), commonPairLaw(species)};
     }
     /// The law of every particle pair if all particles are of one species (commonSpecies_), else null.
     const LinearViscoelasticFrictionLaw* commonPairLaw(const SpeciesHandler& species) const {

@@ -397,8 +397,15 @@ template <bool Friction>
 void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const SpeciesHandler& species,
                                             double timeStep, std::int64_t begin, std::int64_t end,
                                             PairContactBlock& block) {
-    const auto [position, radius, stored, rowStart, partner, spring, reducedMass, commonLaw] =
-        rowLoopArrays(particles, species);
+    const auto [rowStart, partner, spring, reducedMass, commonLaw] = rowLoopArrays(species);
+    const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
+    const std::int64_t firstRow = std::max<std::int64_t>(0, begin - reach);
+    // The rows below `begin` and their partners in [begin, end) may lie on two sides of the
+    // arrays' gap (ParticleSide.h): each is read through its own.
+    const ParticleSide rows =
+        particleSide(particles, static_cast<std::size_t>(firstRow), static_cast<std::size_t>(begin));
+    const ParticleSide partners =
+        particleSide(particles, static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
     Vec3* const pairForce = pairForce_.data();
     Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     Vec3* const pairTorqueOnSecond = pairTorqueOnSecond_.data();
@@ -420,8 +427,7 @@ void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const Sp
         block.count = 0;
     };
     block.count = 0;
-    const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
-    for (std::int64_t index = std::max<std::int64_t>(0, begin - reach); index < begin; ++index) {
+    for (std::int64_t index = firstRow; index < begin; ++index) {
         const auto i = static_cast<std::uint32_t>(index);
         // A row's partners are sorted: those in [begin, end) follow those below it and precede
         // those above it. Search from the end (most rows have none here).
@@ -432,15 +438,13 @@ void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const Sp
         if (crossingStart == rowStart[i + 1] || partner[crossingStart] >= end) {
             continue;
         }
-        const std::size_t storedI = stored(i);
-        const Vec3 xi = position[storedI];
-        const RowParticle row(particles, i, storedI);
+        const Vec3 xi = rows.position[i];
+        const RowParticle row(rows, i);
         for (std::uint32_t e = crossingStart; e < rowStart[i + 1] && partner[e] < end; ++e) {
             const std::uint32_t j = partner[e];
-            const std::size_t storedJ = stored(j);
-            const Vec3 separation = xi - position[storedJ];
+            const Vec3 separation = xi - partners.position[j];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[storedJ];
+            const double radiusSum = row.radius + partners.radius[j];
             const bool touching = distanceSquared < radiusSum * radiusSum;
             pairTouching[e] = touching ? 1 : 0;
             if (!touching) {
@@ -449,8 +453,8 @@ void InteractionHandler::storeCrossingPairs(ParticleHandler& particles, const Sp
                 }
                 continue;
             }
-            appendPair<Friction>(block, particles, species, commonLaw, row, j, storedJ, e, separation,
-                                 reducedMass[e], spring[e]);
+            appendPair<Friction>(block, partners, species, commonLaw, row, j, e, separation, reducedMass[e],
+                                 spring[e]);
             if (block.full()) {
                 storeBlock();
             }
@@ -505,13 +509,18 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                                              std::int64_t chunkEnd, std::int64_t bufferedFrom,
                                              std::int64_t waitRow, std::int64_t& withGravity,
                                              const std::function<void()>& waitForBuffers) {
-    const auto [position, radius, stored, rowStart, partner, spring, reducedMass, commonLaw] =
-        rowLoopArrays(particles, species);
+    const auto [rowStart, partner, spring, reducedMass, commonLaw] = rowLoopArrays(species);
+    // The chunk's rows, their partners below bufferedFrom and the particles given gravity lie in
+    // this thread's range, on one side of the arrays' gap (ParticleSide.h).
+    const ParticleSide side =
+        particleSide(particles, static_cast<std::size_t>(chunkBegin), static_cast<std::size_t>(chunkEnd));
+    const Vec3* const position = side.position;
+    const double* const radius = side.radius;
     const Vec3* const pairForce = pairForce_.data();
     const Vec3* const pairTorqueOnFirst = pairTorqueOnFirst_.data();
     const std::uint8_t* const pairTouching = pairTouching_.data();
-    Vec3* const force = particles.force.storage();
-    Vec3* const torque = particles.torque.storage();
+    Vec3* const force = side.force;
+    Vec3* const torque = side.torque;
     PairContactBlock& block = scratch_[team].pairs;
     const auto reach = static_cast<std::int64_t>(pairs_.longestReach);
 
@@ -540,14 +549,14 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
             }
         }
         bufferedCount = 0;
-        addPairBlock<Friction, true>(block, particles, spring);
+        addPairBlock<Friction, true>(block, side, spring);
     };
     block.count = 0;
     for (const std::int64_t reached = std::min(bufferedFrom, chunkEnd + reach); withGravity < reached;
          ++withGravity) {
         const auto p = static_cast<std::uint32_t>(withGravity);
-        force[stored(p)] = particles.mass[p] * gravity;
-        torque[stored(p)].setZero();
+        force[p] = side.mass[p] * gravity;
+        torque[p].setZero();
     }
     // With the branch-free pair loop, the rows below waitRow, whose partners all lie below
     // bufferedFrom, take the serial one (InteractionHandler.cpp); the rest buffer, below.
@@ -561,9 +570,8 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
             waitForBuffers();
         }
         const auto i = static_cast<std::uint32_t>(index);
-        const std::size_t storedI = stored(i);
-        const Vec3 xi = position[storedI];
-        const RowParticle row(particles, i, storedI);
+        const Vec3 xi = position[i];
+        const RowParticle row(side, i);
         for (std::uint32_t e = rowStart[i]; e < rowStart[i + 1]; ++e) {
             const std::uint32_t j = partner[e];
             if (j >= bufferedFrom) {
@@ -582,10 +590,9 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                 }
                 continue;
             }
-            const std::size_t storedJ = stored(j);
-            const Vec3 separation = xi - position[storedJ];
+            const Vec3 separation = xi - position[j];
             const double distanceSquared = separation.squaredNorm();
-            const double radiusSum = row.radius + radius[storedJ];
+            const double radiusSum = row.radius + radius[j];
             if (distanceSquared >= radiusSum * radiusSum) {
                 if constexpr (Friction) {
                     forgetSpring(spring[e]);
@@ -593,8 +600,8 @@ void InteractionHandler::computeChunkOfRange(ParticleHandler& particles, const W
                 continue;
             }
             block.updatesPartner[block.count] = 1;
-            appendPair<Friction>(block, particles, species, commonLaw, row, j, storedJ, e, separation,
-                                 reducedMass[e], spring[e]);
+            appendPair<Friction>(block, side, species, commonLaw, row, j, e, separation, reducedMass[e],
+                                 spring[e]);
             if (block.full()) {
                 addBlock();
             }

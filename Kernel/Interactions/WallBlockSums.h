@@ -11,6 +11,7 @@
 /// contact's share in a buffer and summed them all on one thread after a barrier: that pass read
 /// half its data from the other core's cache and cost 4-7 % of a two-thread step.)
 
+#include "Math/GappedArray.h"
 #include "Math/Vec3.h"
 
 #include <cstddef>
@@ -32,7 +33,9 @@ struct alignas(64) WallSum {
 
 /// One wall's per-block sums of the force and torque on the wall (minus the particles' shares).
 struct WallBlockSums {
-    std::vector<WallSum> block; ///< per block of wallSumBlock particles
+    /// Per block of wallSumBlock particles; on two threads with a gap at the ranges' boundary, as
+    /// the particle arrays (InteractionHandler::moveParticleGapTo): each thread writes its blocks.
+    GappedArray<WallSum> block;
 
     /// Room for the blocks of `particleCount` particles.
     void resize(std::size_t particleCount) {

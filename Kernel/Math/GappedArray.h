@@ -7,9 +7,10 @@
 /// cores far apart (`range-boundary-benchmark`; PerformanceLog.md, nineteenth and twentieth
 /// sessions). With the gap the particles keep their numbers; only where each is stored changes.
 ///
-/// Element i is stored at storageIndex(i): i below the split, i + gapElements from the split on
-/// while the gap is open. Indexing maps every access; the hot loops take a pointer for one side of
-/// the split (segment) and index it with particle numbers, or map an index once (GapIndexMap).
+/// Element i is stored at index i below the split, at i + gapElements from the split on while the
+/// gap is open. Indexing maps every access; the hot loops instead take a pointer for one side of
+/// the split (segment, Particles/ParticleSide.h) and index it with particle numbers: mapping every
+/// index in them cost one thread 1-2 % and two threads 2-3 % (PerformanceLog.md, twentieth session).
 
 #include "Math/CacheLineArray.h"
 
@@ -31,7 +32,7 @@ namespace janssen {
 /// the gap keep the alignment they would have had without it.
 inline constexpr std::size_t gapElements = 128;
 
-/// Where particle i is stored in every gapped array of the same split (see the file comment).
+/// Where element i is stored (see the file comment).
 struct GapIndexMap {
     std::size_t split = 0; ///< the first particle after the gap
     std::size_t gap = 0;   ///< gapElements if the gap is open, else 0
@@ -155,16 +156,14 @@ public:
         return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
     }
 
-    /// Where each element is stored.
-    const GapIndexMap& indexMap() const { return map_; }
     /// True if the gap is open.
     bool gapOpen() const { return map_.gap != 0; }
     /// The first element after the gap (size() while it is closed).
     std::size_t split() const { return gapOpen() ? map_.split : size_; }
 
-    /// The storage: element i is at storage()[indexMap()(i)].
+    /// The storage's start (element i is there while the gap is closed, or below the split).
     T* storage() { return storage_.data(); }
-    /// The storage: element i is at storage()[indexMap()(i)].
+    /// The storage's start (element i is there while the gap is closed, or below the split).
     const T* storage() const { return storage_.data(); }
 
     /// A pointer p with p[i] = element i for every i in [begin, end), which must lie on one side
@@ -215,7 +214,7 @@ public:
         map_ = GapIndexMap{};
     }
 
-    // The changes of size close the gap first.
+    // The changes of size close the gap first (a resize to the same size changes nothing).
     /// Appends an element.
     void push_back(const T& value) {
         closeGap();
@@ -224,6 +223,9 @@ public:
     }
     /// `count` elements: those kept keep their values, new ones are value-initialised.
     void resize(std::size_t count) {
+        if (count == size_) {
+            return; // the gap stays where it is
+        }
         closeGap();
         storage_.resize(count);
         size_ = count;

@@ -43,8 +43,6 @@ public:
     void moveGapTo(std::size_t split);
     /// Closes the arrays' gap.
     void closeGap() { moveGapTo(size()); }
-    /// Where every array stores each particle.
-    const GapIndexMap& gapIndexMap() const { return position.indexMap(); }
 
     /// Reorders the particles: the particle now at index k is the one that was at newToOld[k].
     void permute(const std::vector<std::uint32_t>& newToOld);

@@ -80,6 +80,7 @@ TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
                 std::vector<Vec3> blockSprings = springs;
                 std::vector<PairContactBlock> blocks(1);
                 PairContactBlock& block = blocks.front();
+                const ParticleSide side = particleSide(particles, 0, particles.size());
                 std::size_t sliding = 0;
                 for (std::size_t start = 0; start < pairs; start += PairContactBlock::capacity) {
                     block.count = 0;
@@ -90,11 +91,11 @@ TEST(ContactBlocks, PairBlockMatchesTheScalarKernelBitForBit) {
                         const double reducedMass =
                             1.0 / (particles.inverseMass[i] + particles.inverseMass[i + 1]);
                         if (friction) {
-                            appendPair<true>(block, particles, species, nullptr, RowParticle(particles, i),
-                                             i + 1, i + 1, e, separation, reducedMass, blockSprings[k]);
+                            appendPair<true>(block, side, species, nullptr, RowParticle(side, i), i + 1, e,
+                                             separation, reducedMass, blockSprings[k]);
                         } else {
-                            appendPair<false>(block, particles, species, nullptr, RowParticle(particles, i),
-                                              i + 1, i + 1, e, separation, reducedMass, blockSprings[k]);
+                            appendPair<false>(block, side, species, nullptr, RowParticle(side, i), i + 1, e,
+                                              separation, reducedMass, blockSprings[k]);
                         }
                     }
                     evaluatePairBlock(block, nullptr, friction, dt);
@@ -161,17 +162,16 @@ TEST(ContactBlocks, WallBlockMatchesTheScalarKernelBitForBit) {
         }
         std::vector<WallContactBlock> blocks(1);
         WallContactBlock& block = blocks.front();
+        const ParticleSide side = particleSide(particles, 0, particles.size());
         for (std::size_t start = 0; start < contacts; start += WallContactBlock::capacity) {
             block.count = 0;
             for (std::size_t k = start; k < contacts && !block.full(); ++k) {
                 const auto i = static_cast<std::uint32_t>(k);
                 const double overlap = particles.radius[i] - wall.distance(particles.position[i]);
                 if (friction) {
-                    appendWallContact<true>(block, particles, species, wall, nullptr, i, i, overlap,
-                                            springs[k]);
+                    appendWallContact<true>(block, side, species, wall, nullptr, i, i, overlap, springs[k]);
                 } else {
-                    appendWallContact<false>(block, particles, species, wall, nullptr, i, i, overlap,
-                                             springs[k]);
+                    appendWallContact<false>(block, side, species, wall, nullptr, i, i, overlap, springs[k]);
                 }
             }
             evaluateWallBlock(block, wall, nullptr, friction, 2e-6);
