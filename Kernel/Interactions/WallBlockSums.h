@@ -33,9 +33,12 @@ struct alignas(64) WallSum {
 
 /// One wall's per-block sums of the force and torque on the wall (minus the particles' shares).
 struct WallBlockSums {
-    /// Per block of wallSumBlock particles; on two threads with a gap at the ranges' boundary, as
-    /// the particle arrays (InteractionHandler::moveParticleGapTo): each thread writes its blocks.
-    GappedArray<WallSum> block;
+    /// Per block of wallSumBlock particles; on two threads with a gap of 1 KiB at the ranges'
+    /// boundary, as the particle arrays have (InteractionHandler::moveParticleGapTo): each thread
+    /// writes its own blocks, and without it member 0, zeroing its blocks up to the boundary,
+    /// fetched the worker's first (with the cores far, two threads 2-3 % slower; PerformanceLog.md,
+    /// twentieth session).
+    GappedArray<WallSum, 16> block;
 
     /// Room for the blocks of `particleCount` particles.
     void resize(std::size_t particleCount) {

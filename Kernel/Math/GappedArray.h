@@ -7,7 +7,7 @@
 /// cores far apart (`range-boundary-benchmark`; PerformanceLog.md, nineteenth and twentieth
 /// sessions). With the gap the particles keep their numbers; only where each is stored changes.
 ///
-/// Element i is stored at index i below the split, at i + gapElements from the split on while the
+/// Element i is stored at index i below the split, at i + GapElements from the split on while the
 /// gap is open. Indexing maps every access; the hot loops instead take a pointer for one side of
 /// the split (segment, Particles/ParticleSide.h) and index it with particle numbers: mapping every
 /// index in them cost one thread 1-2 % and two threads 2-3 % (PerformanceLog.md, twentieth session).
@@ -26,16 +26,16 @@
 
 namespace janssen {
 
-/// Elements of unused storage in an open gap: 3 KiB of Vec3, 1 KiB of doubles, more than the
-/// prefetchers' reach past a walk's end (768 bytes left a third of the cost, 1032 none), and a
-/// whole number of cache lines for every element size up to 24 bytes, so that the elements after
-/// the gap keep the alignment they would have had without it.
-inline constexpr std::size_t gapElements = 128;
+/// Elements of unused storage in an open gap, by default: 3 KiB of Vec3, 1 KiB of doubles, more
+/// than the prefetchers' reach past a walk's end (768 bytes left a third of the cost, 1032 none),
+/// and a whole number of cache lines for every element size up to 24 bytes, so that the elements
+/// after the gap keep the alignment they would have had without it.
+inline constexpr std::size_t defaultGapElements = 128;
 
 /// Where element i is stored (see the file comment).
 struct GapIndexMap {
     std::size_t split = 0; ///< the first particle after the gap
-    std::size_t gap = 0;   ///< gapElements if the gap is open, else 0
+    std::size_t gap = 0;   ///< the gap's elements if it is open, else 0
 
     /// The storage index of particle i.
     std::size_t operator()(std::size_t i) const { return i < split ? i : i + gap; }
@@ -119,8 +119,9 @@ private:
     std::size_t index_ = 0;
 };
 
-/// A contiguous array with an optional gap at one index (see the file comment).
-template <class T>
+/// A contiguous array with an optional gap of `GapElements` elements at one index (see the file
+/// comment); their bytes should be a whole number of cache lines.
+template <class T, std::size_t GapElements = defaultGapElements>
 class GappedArray {
 public:
     using value_type = T;                                                   ///< the element type
@@ -186,29 +187,29 @@ public:
             return;
         }
         if (!gapOpen()) {
-            storage_.reserve(size_ + gapElements); // exactly: a resize alone could double the capacity
-            storage_.resize(size_ + gapElements);
+            storage_.reserve(size_ + GapElements); // exactly: a resize alone could double the capacity
+            storage_.resize(size_ + GapElements);
             std::move_backward(storage_.begin() + static_cast<std::ptrdiff_t>(split),
                                storage_.begin() + static_cast<std::ptrdiff_t>(size_), storage_.end());
         } else if (split < map_.split) {
             // [split, old split) moves up across the gap.
             std::move_backward(storage_.begin() + static_cast<std::ptrdiff_t>(split),
                                storage_.begin() + static_cast<std::ptrdiff_t>(map_.split),
-                               storage_.begin() + static_cast<std::ptrdiff_t>(map_.split + gapElements));
+                               storage_.begin() + static_cast<std::ptrdiff_t>(map_.split + GapElements));
         } else if (split > map_.split) {
             // [old split, split) moves down across the gap.
-            std::move(storage_.begin() + static_cast<std::ptrdiff_t>(map_.split + gapElements),
-                      storage_.begin() + static_cast<std::ptrdiff_t>(split + gapElements),
+            std::move(storage_.begin() + static_cast<std::ptrdiff_t>(map_.split + GapElements),
+                      storage_.begin() + static_cast<std::ptrdiff_t>(split + GapElements),
                       storage_.begin() + static_cast<std::ptrdiff_t>(map_.split));
         }
-        map_ = GapIndexMap{split, gapElements};
+        map_ = GapIndexMap{split, GapElements};
     }
     /// Closes the gap (the elements after it move down).
     void closeGap() {
         if (!gapOpen()) {
             return;
         }
-        std::move(storage_.begin() + static_cast<std::ptrdiff_t>(map_.split + gapElements), storage_.end(),
+        std::move(storage_.begin() + static_cast<std::ptrdiff_t>(map_.split + GapElements), storage_.end(),
                   storage_.begin() + static_cast<std::ptrdiff_t>(map_.split));
         storage_.resize(size_);
         map_ = GapIndexMap{};
@@ -243,7 +244,7 @@ public:
         size_ = 0;
     }
     /// Room for `count` elements and the gap.
-    void reserve(std::size_t count) { storage_.reserve(count + gapElements); }
+    void reserve(std::size_t count) { storage_.reserve(count + GapElements); }
     /// Exchanges the contents, gaps included.
     void swap(GappedArray& other) noexcept {
         storage_.swap(other.storage_);
@@ -265,7 +266,7 @@ private:
                                    std::to_string(end) + ") straddles the gap at " +
                                    std::to_string(map_.split));
         }
-        return gapElements;
+        return GapElements;
     }
 
     CacheLineArray<T> storage_;

@@ -1,8 +1,9 @@
 #pragma once
 /// \file ParticleHandler.h
-/// The particles, stored as a struct of arrays: one contiguous array per property, indexed by
-/// particle number. The hot loops read and write these arrays directly; there is no per-particle
-/// object, virtual function or allocation.
+/// The particles, stored as a struct of arrays: one array per property, indexed by particle
+/// number, contiguous but for a gap at the two threads' range boundary while two threads run
+/// (Math/GappedArray.h). The hot loops read and write these arrays directly, through one side's
+/// pointers (ParticleSide.h); there is no per-particle object, virtual function or allocation.
 
 #include "Math/GappedArray.h"
 #include "Math/Vec3.h"

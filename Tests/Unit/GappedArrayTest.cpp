@@ -102,7 +102,7 @@ TEST(GappedArray, GrowingClosesTheGapAndKeepsTheValues) {
 TEST(GappedArray, OpeningTheGapAddsOnlyTheGapToTheMemory) {
     GappedArray<Vec3> values = numbered(4096);
     values.moveGapTo(2048);
-    EXPECT_EQ(values.capacityBytes(), (4096 + gapElements) * sizeof(Vec3));
+    EXPECT_EQ(values.capacityBytes(), (4096 + defaultGapElements) * sizeof(Vec3));
 }
 
 TEST(GappedArray, TwoThreadsOpenTheGapAtTheirBoundaryAndOneThreadClosesIt) {
