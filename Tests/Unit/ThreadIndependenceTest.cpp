@@ -9,6 +9,7 @@
 #include "Interactions/NumericalInstability.h"
 #include "Particles/RandomInsertion.h"
 #include "PourScene.h"
+#include "SameBits.h"
 #include "Walls/FreeWall.h"
 
 #include <gtest/gtest.h>
@@ -34,18 +35,6 @@ public:
                                   gravity());
     }
 };
-
-bool sameBits(const GappedArray<Vec3>& a, const GappedArray<Vec3>& b) {
-    if (a.size() != b.size()) {
-        return false;
-    }
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        if (std::memcmp(&a[i], &b[i], sizeof(Vec3)) != 0) {
-            return false;
-        }
-    }
-    return true;
-}
 
 /// Expects the particles' positions, velocities, angular velocities and forces and the walls'
 /// forces and torques of the two runs to be equal bit for bit.

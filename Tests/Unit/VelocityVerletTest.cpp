@@ -5,6 +5,7 @@
 
 #include "Integration/VelocityVerlet.h"
 #include "Math/RandomGenerator.h"
+#include "SameBits.h"
 
 #include <gtest/gtest.h>
 
@@ -30,19 +31,6 @@ ParticleHandler randomParticles(std::size_t count) {
         particles.torque[i] = randomVector(1e-6);
     }
     return particles;
-}
-
-/// True if the two arrays hold the same bits.
-bool sameBits(const GappedArray<Vec3>& a, const GappedArray<Vec3>& b) {
-    if (a.size() != b.size()) {
-        return false;
-    }
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        if (std::memcmp(&a[i], &b[i], sizeof(Vec3)) != 0) {
-            return false;
-        }
-    }
-    return true;
 }
 
 } // namespace
