@@ -231,12 +231,6 @@ public:
         storage_.resize(count);
         size_ = count;
     }
-    /// `count` copies of `value`.
-    void assign(std::size_t count, const T& value) {
-        closeGap();
-        storage_.assign(count, value);
-        size_ = count;
-    }
     /// No element.
     void clear() {
         closeGap();

@@ -42,8 +42,6 @@ public:
     /// Stores every array with a gap before particle `split` (GappedArray.h): the boundary of two
     /// threads' ranges. `split` = size() closes it. Particle numbers and values do not change.
     void moveGapTo(std::size_t split);
-    /// Closes the arrays' gap.
-    void closeGap() { moveGapTo(size()); }
 
     /// Reorders the particles: the particle now at index k is the one that was at newToOld[k].
     void permute(const std::vector<std::uint32_t>& newToOld);
