@@ -5,6 +5,7 @@
 #include "DPMBase.h"
 #include "IO/RestartFile.h"
 #include "Particles/RandomInsertion.h"
+#include "SameBits.h"
 #include "Walls/FreeWall.h"
 
 #include <boost/crc.hpp>
@@ -89,32 +90,17 @@ void run(DPMBase& simulation, std::size_t steps) {
 
 const std::string sceneConfig = "[scene]\nparticles = 300\nboxWidth = 0.03\n";
 
-// ---- Bitwise comparison ----
-
-template <class T>
-bool bitwiseEqual(const T& a, const T& b) {
-    if (a.size() != b.size()) {
-        return false;
-    }
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        if (std::memcmp(&a[i], &b[i], sizeof(a[i])) != 0) {
-            return false;
-        }
-    }
-    return true;
-}
-
 void expectSameParticles(const ParticleHandler& a, const ParticleHandler& b) {
-    EXPECT_TRUE(bitwiseEqual(a.position, b.position)) << "positions";
-    EXPECT_TRUE(bitwiseEqual(a.velocity, b.velocity)) << "velocities";
-    EXPECT_TRUE(bitwiseEqual(a.angularVelocity, b.angularVelocity)) << "angular velocities";
-    EXPECT_TRUE(bitwiseEqual(a.force, b.force)) << "forces";
-    EXPECT_TRUE(bitwiseEqual(a.torque, b.torque)) << "torques";
-    EXPECT_TRUE(bitwiseEqual(a.radius, b.radius)) << "radii";
-    EXPECT_TRUE(bitwiseEqual(a.mass, b.mass)) << "masses";
-    EXPECT_TRUE(bitwiseEqual(a.inverseMass, b.inverseMass)) << "inverse masses";
-    EXPECT_TRUE(bitwiseEqual(a.inverseInertia, b.inverseInertia)) << "inverse inertias";
-    EXPECT_TRUE(bitwiseEqual(a.species, b.species)) << "species";
+    EXPECT_TRUE(sameBits(a.position, b.position)) << "positions";
+    EXPECT_TRUE(sameBits(a.velocity, b.velocity)) << "velocities";
+    EXPECT_TRUE(sameBits(a.angularVelocity, b.angularVelocity)) << "angular velocities";
+    EXPECT_TRUE(sameBits(a.force, b.force)) << "forces";
+    EXPECT_TRUE(sameBits(a.torque, b.torque)) << "torques";
+    EXPECT_TRUE(sameBits(a.radius, b.radius)) << "radii";
+    EXPECT_TRUE(sameBits(a.mass, b.mass)) << "masses";
+    EXPECT_TRUE(sameBits(a.inverseMass, b.inverseMass)) << "inverse masses";
+    EXPECT_TRUE(sameBits(a.inverseInertia, b.inverseInertia)) << "inverse inertias";
+    EXPECT_TRUE(sameBits(a.species, b.species)) << "species";
     EXPECT_EQ(a.id, b.id) << "ids";
     EXPECT_EQ(a.nextId(), b.nextId()) << "next id";
 }
@@ -267,8 +253,8 @@ void expectBitwiseContinuation(const std::string& path, RightWall rightWall, std
     EXPECT_EQ(resumed.time(), original.time());
     EXPECT_EQ(resumed.timeStepSize(), original.timeStepSize());
     expectSameParticles(resumed.particles(), original.particles());
-    EXPECT_TRUE(bitwiseEqual(actual.forces, expected.forces)) << "wall forces after every step";
-    EXPECT_TRUE(bitwiseEqual(actual.origins, expected.origins)) << "wall positions after every step";
+    EXPECT_TRUE(sameBits(actual.forces, expected.forces)) << "wall forces after every step";
+    EXPECT_TRUE(sameBits(actual.origins, expected.origins)) << "wall positions after every step";
     for (std::size_t k = 0; k < expected.forces.size(); ++k) {
         for (int axis = 0; axis < 3; ++axis) {
             ASSERT_EQ(actual.forces[k][axis], expected.forces[k][axis]) << "wall force entry " << k;
@@ -394,14 +380,14 @@ TEST_F(RestartFileTest, AWallsExtraStateIsStoredAndRestored) {
 
     const RestartData data = readRestartFile(path);
     ASSERT_EQ(data.walls.size(), 1u);
-    EXPECT_TRUE(bitwiseEqual(data.walls[0].extra, wall.memory));
+    EXPECT_TRUE(sameBits(data.walls[0].extra, wall.memory));
 
     DPMBase resumed;
     addSpecies(resumed);
     auto& restored =
         resumed.walls().add(std::make_unique<WallWithMemory>("base", 1, Vec3(0, 0, -1), Vec3::Zero()));
     applyRestart(data, resumed);
-    EXPECT_TRUE(bitwiseEqual(restored.memory, wall.memory)) << "the sign of zero survives too";
+    EXPECT_TRUE(sameBits(restored.memory, wall.memory)) << "the sign of zero survives too";
 
     // A plain wall has no extra state to take.
     DPMBase plain;
@@ -545,7 +531,7 @@ TEST_F(RestartFileTest, AVersion1FileReadsWithIdsInIndexOrder) {
     writeBytes(path, bytes);
     const RestartData old = readRestartFile(path);
     EXPECT_EQ(old.formatVersion, 1u);
-    EXPECT_TRUE(bitwiseEqual(old.particles.position, written.particles.position));
+    EXPECT_TRUE(sameBits(old.particles.position, written.particles.position));
     for (std::size_t i = 0; i < n; ++i) {
         EXPECT_EQ(old.particles.id[i], i);
     }

@@ -1,21 +1,22 @@
 #pragma once
-// Bit-for-bit comparison of two particle arrays, for the tests that hold a result to the bits
-// (the parallel loops and the fused moves must give the serial ones' exactly).
+// Bit-for-bit comparison of two arrays, for the tests that hold a result to the bits (the parallel
+// loops and the fused moves must give the serial ones' exactly, a restart file the state it saved;
+// the sign of a zero counts).
 
-#include "Math/GappedArray.h"
-
+#include <cstddef>
 #include <cstring>
 
 namespace janssen {
 
-/// True if the two arrays hold the same elements, bit for bit (a gap, if open, is not compared).
-template <class T, std::size_t GapElements>
-bool sameBits(const GappedArray<T, GapElements>& a, const GappedArray<T, GapElements>& b) {
+/// True if the two arrays (anything with size() and operator[]: a particle array, whose gap is
+/// not compared, or a std::vector) hold the same elements, bit for bit.
+template <class Array>
+bool sameBits(const Array& a, const Array& b) {
     if (a.size() != b.size()) {
         return false;
     }
     for (std::size_t i = 0; i < a.size(); ++i) {
-        if (std::memcmp(&a[i], &b[i], sizeof(T)) != 0) {
+        if (std::memcmp(&a[i], &b[i], sizeof(a[i])) != 0) {
             return false;
         }
     }
