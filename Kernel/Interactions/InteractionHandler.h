@@ -426,17 +426,17 @@ private:
                                    const SpeciesHandler& species, const Vec3& gravity, double timeStep,
                                    unsigned team, const ThreadStepEnds& ends);
     void buildIncomingIndex(std::size_t particleCount);
-    /// Moves the gap of the particle arrays and of the positions at the last build to `split`
-    /// (size() closes it): two threads' ranges meet there (Math/GappedArray.h). The one-thread
-    /// loops walk the arrays whole and close it first.
+    /// Moves the gap of the particle arrays, of the positions at the last build and of the walls'
+    /// block sums to particle `split` (size() closes it): two threads' ranges meet there
+    /// (Math/GappedArray.h). The one-thread loops walk the arrays whole and close it first.
     void moveParticleGapTo(ParticleHandler& particles, std::size_t split) {
         particles.moveGapTo(split);
         if (positionAtBuild_.size() == particles.size()) {
             positionAtBuild_.moveGapTo(split);
         }
-        const std::size_t splitBlock = split < particles.size() ? split / wallSumBlock : 0;
+        const bool open = split < particles.size();
         for (WallBlockSums& sums : wallSums_) {
-            sums.block.moveGapTo(split < particles.size() ? splitBlock : sums.block.size());
+            sums.block.moveGapTo(open ? split / wallSumBlock : sums.block.size());
         }
     }
     void rebuildPairs(const ParticleHandler& particles, std::vector<StoredSpring>& carried);
