@@ -1,10 +1,10 @@
 #pragma once
 /// \file GappedArray.h
-/// A particle array that can leave unused memory at one index: the boundary between two threads'
-/// particle ranges. A core that walks its range up to the boundary fetches a kilobyte or so beyond
-/// it (its hardware prefetchers); where the other thread's range begins there, that thread must
-/// take those lines back across the machine at every walk, at 1-1.5 us per walk with the AMD EPYC's
-/// cores far apart (`range-boundary-benchmark`; PerformanceLog.md, nineteenth and twentieth
+/// An array (the particle arrays, the walls' block sums) that can leave unused memory at one
+/// index: the boundary between two threads' particle ranges. A core that walks its range up to the boundary
+/// fetches a kilobyte or so beyond it (its hardware prefetchers); where the other thread's range begins
+/// there, that thread must take those lines back across the machine at every walk, at 1-1.5 us per walk with
+/// the AMD EPYC's cores far apart (`range-boundary-benchmark`; PerformanceLog.md, nineteenth and twentieth
 /// sessions). With the gap the particles keep their numbers; only where each is stored changes.
 ///
 /// Element i is stored at index i below the split, at i + GapElements from the split on while the
@@ -34,10 +34,10 @@ inline constexpr std::size_t defaultGapElements = 128;
 
 /// Where element i is stored (see the file comment).
 struct GapIndexMap {
-    std::size_t split = 0; ///< the first particle after the gap
+    std::size_t split = 0; ///< the first element after the gap
     std::size_t gap = 0;   ///< the gap's elements if it is open, else 0
 
-    /// The storage index of particle i.
+    /// The storage index of element i.
     std::size_t operator()(std::size_t i) const { return i < split ? i : i + gap; }
 };
 
