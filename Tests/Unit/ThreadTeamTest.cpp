@@ -152,31 +152,22 @@ TEST(ThreadTeam, IdleWorkersSleepInsteadOfSpinning) {
 
 TEST(ThreadTeam, ARestingTeamSleepsAtOnceAndWakesForTheNextJob) {
     // Without rest() an idle worker spins and then yields its core for up to 2 ms after each job;
-    // with it, a worker sleeps at its next clock check (a few microseconds). Over 40 pauses of 3 ms
-    // two yielding workers use about 160 ms of CPU time, two resting ones 11-14 ms (with and
-    // without ThreadSanitizer). Resting must take under half of what the same team takes without
-    // rest() in the same test: a ratio, since a build or a machine that slows every thread slows
-    // both alike (a fixed bound of 40 ms failed once under ThreadSanitizer and CTest's load, at
-    // 42.6 ms). Every job still runs on every member. Only the workers' time is counted: this
-    // thread's wait for them at each job's end, which CTest's other tests on the same cores can
-    // stretch to milliseconds, is not what rest() is about.
+    // with it, a worker sleeps at its next clock check (a few microseconds). 40 pauses of 3 ms
+    // then cost two workers well under the 160 ms of CPU time that yielding through them would,
+    // and every job still runs on every member. Only the workers' time is counted: this thread's
+    // wait for them at each job's end, which CTest's other tests on the same cores can stretch to
+    // milliseconds, is not what rest() is about.
     ThreadTeam team(3);
     std::atomic<int> runs{0};
-    auto workersCpuOverPauses = [&](bool rest) {
-        const double workersBefore = processCpuSeconds() - threadCpuSeconds();
-        for (int pause = 0; pause < 40; ++pause) {
-            team.run([&](unsigned) { runs.fetch_add(1); });
-            if (rest) {
-                team.rest();
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(3));
-        }
-        return processCpuSeconds() - threadCpuSeconds() - workersBefore;
-    };
-    const double yielding = workersCpuOverPauses(false);
-    const double resting = workersCpuOverPauses(true);
-    EXPECT_EQ(runs.load(), 240);
-    EXPECT_LT(resting, 0.5 * yielding) << "resting " << resting << " s, yielding " << yielding << " s";
+    const double workersBefore = processCpuSeconds() - threadCpuSeconds();
+    for (int pause = 0; pause < 40; ++pause) {
+        team.run([&](unsigned) { runs.fetch_add(1); });
+        team.rest();
+        std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    }
+    const double cpu = processCpuSeconds() - threadCpuSeconds() - workersBefore;
+    EXPECT_EQ(runs.load(), 120);
+    EXPECT_LT(cpu, 0.04);
 }
 
 TEST(ThreadTeam, AWorkerThatStartsAJobOnMemberZerosCoreMovesOffIt) {
