@@ -21,6 +21,13 @@ namespace janssen {
 /// One thread's "done with pass p" flag, on a cache line of its own (see the file comment).
 class alignas(64) PassSignal {
 public:
+    /// How a waitFor call ended.
+    enum class Waited {
+        awake,          ///< the pass came while it spun or yielded
+        sleptWhenLong,  ///< it slept after yieldSeconds
+        sleptWhenAsked, ///< it slept because sleepNow became true
+    };
+
     PassSignal() = default;
     /// A copy holds the same pass (the force loop's owner stays copyable).
     PassSignal(const PassSignal& other) : pass_(other.pass_.load(std::memory_order_relaxed)) {}
@@ -50,10 +57,11 @@ public:
     /// waits are microseconds; after `spinSeconds` it also yields the core at each check (with
     /// more threads than free cores, the thread waited for may need this one to get there), and
     /// after `yieldSeconds` it sleeps (a wait that long is not inside a step). If `sleepNow` is
-    /// given and becomes true, it sleeps at its next clock check (every 64 spins) instead.
-    void waitFor(std::uint64_t pass, const std::atomic<bool>* sleepNow = nullptr) const {
+    /// given and becomes true, it sleeps at its next clock check (every 64 spins) instead. Returns
+    /// how the wait ended.
+    Waited waitFor(std::uint64_t pass, const std::atomic<bool>* sleepNow = nullptr) const {
         if (pass_.load(std::memory_order_acquire) >= pass) {
-            return;
+            return Waited::awake;
         }
         const auto start = std::chrono::steady_clock::now();
         double waited = 0.0;
@@ -68,12 +76,17 @@ public:
             if (spins % 64 != 0) {
                 continue;
             }
-            waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (waited > yieldSeconds || (sleepNow != nullptr && sleepNow->load(std::memory_order_relaxed))) {
+            if (sleepNow != nullptr && sleepNow->load(std::memory_order_relaxed)) {
                 sleepUntil(pass);
-                return;
+                return Waited::sleptWhenAsked;
+            }
+            waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (waited > yieldSeconds) {
+                sleepUntil(pass);
+                return Waited::sleptWhenLong;
             }
         }
+        return Waited::awake;
     }
 
     /// How long waitFor only spins [s].

@@ -55,7 +55,12 @@ void ThreadTeam::barrier(unsigned member) {
 
 void ThreadTeam::workerLoop(unsigned member) {
     for (std::uint64_t number = 1;; ++number) {
-        started_.waitFor(number, &resting_);
+        const PassSignal::Waited waited = started_.waitFor(number, &resting_);
+        if (waited == PassSignal::Waited::sleptWhenAsked) {
+            restsTaken_.fetch_add(1, std::memory_order_relaxed);
+        } else if (waited == PassSignal::Waited::sleptWhenLong) {
+            sleepsAfterLongWaits_.fetch_add(1, std::memory_order_relaxed);
+        }
         if (stopping_) {
             return;
         }

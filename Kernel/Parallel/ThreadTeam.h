@@ -55,8 +55,18 @@ public:
     /// next job is far off, or that runs other thread teams meanwhile, so that idle workers do not
     /// burn cores the other teams could use (the small beds' slow turns in interleaved benchmark
     /// runs were something else: a woken worker left on member 0's core, CoreSeparation.h). The
-    /// next run() wakes them, and pays for it (70-200 us on the 2-core test machine).
+    /// next run() wakes them, and pays for it (70-200 us on the 2-core test machine). Called
+    /// inside a job, it lets them sleep at once after that job.
     void rest() { resting_.store(true, std::memory_order_relaxed); }
+
+    /// How often a worker went to sleep between jobs because rest() asked it to, rather than after
+    /// waiting PassSignal::yieldSeconds, since the team was made.
+    std::uint64_t restsTaken() const { return restsTaken_.load(std::memory_order_relaxed); }
+    /// How often a worker went to sleep between jobs after waiting PassSignal::yieldSeconds
+    /// without being asked to (a long pause between jobs), since the team was made.
+    std::uint64_t sleepsAfterLongWaits() const {
+        return sleepsAfterLongWaits_.load(std::memory_order_relaxed);
+    }
 
     /// How often a worker found itself on member 0's core at the start of a job and moved off it
     /// (CoreSeparation), since the team was made.
@@ -85,6 +95,8 @@ private:
     std::vector<MemberState> members_;
     CoreSeparation cores_;
     std::atomic<std::uint64_t> movesOffMemberZerosCore_{0};
+    std::atomic<std::uint64_t> restsTaken_{0};
+    std::atomic<std::uint64_t> sleepsAfterLongWaits_{0};
     std::vector<std::thread> workers_;
 };
 

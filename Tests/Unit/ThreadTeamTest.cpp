@@ -27,12 +27,6 @@ double processCpuSeconds() {
     return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-double threadCpuSeconds() {
-    timespec now{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-    return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
-
 /// Restores the calling thread's allowed cores when it goes out of scope.
 class AllowedCoresGuard {
 public:
@@ -150,24 +144,48 @@ TEST(ThreadTeam, IdleWorkersSleepInsteadOfSpinning) {
     EXPECT_EQ(runs.load(), 4);
 }
 
-TEST(ThreadTeam, ARestingTeamSleepsAtOnceAndWakesForTheNextJob) {
-    // Without rest() an idle worker spins and then yields its core for up to 2 ms after each job;
-    // with it, a worker sleeps at its next clock check (a few microseconds). 40 pauses of 3 ms
-    // then cost two workers well under the 160 ms of CPU time that yielding through them would,
-    // and every job still runs on every member. Only the workers' time is counted: this thread's
-    // wait for them at each job's end, which CTest's other tests on the same cores can stretch to
-    // milliseconds, is not what rest() is about.
+TEST(ThreadTeam, ARestingTeamSleepsWhenAskedAndWakesForTheNextJob) {
+    // Without rest() an idle worker spins and then yields its core for 2 ms after each job before
+    // it sleeps; with it, a worker sleeps at its next clock check (a few microseconds). A worker
+    // counts either sleep when the next job wakes it. Here member 0 asks for the rest inside each
+    // job, before a barrier, so that every worker's wait after the job sees the request at its
+    // first clock check, however late this thread or that worker runs: none of the 40 pauses of
+    // 3 ms may end in a sleep after a long wait, and nearly all end in a rest taken (80 of 80 here
+    // with 0, 2 or 4 busy processes on the two cores; a worker that got no core for a whole pause
+    // would be found awake by the next job instead). Pauses without rest() take no rest. This
+    // counts sleeps instead of the workers' CPU time, which ThreadSanitizer and a loaded machine
+    // stretch and shrink by more than the gap between resting and yielding.
     ThreadTeam team(3);
     std::atomic<int> runs{0};
-    const double workersBefore = processCpuSeconds() - threadCpuSeconds();
-    for (int pause = 0; pause < 40; ++pause) {
-        team.run([&](unsigned) { runs.fetch_add(1); });
-        team.rest();
+    const auto countAndRest = [&](unsigned member) {
+        if (member == 0) {
+            team.rest();
+        }
+        team.barrier(member);
+        runs.fetch_add(1);
+    };
+    const auto count = [&](unsigned) { runs.fetch_add(1); };
+    team.run(countAndRest);
+    // The wait for the first job, from the team's start, was not a rest and may have been long.
+    const std::uint64_t longWaitsBefore = team.sleepsAfterLongWaits();
+    for (int pause = 1; pause <= 40; ++pause) {
         std::this_thread::sleep_for(std::chrono::milliseconds(3));
+        if (pause < 40) {
+            team.run(countAndRest);
+        } else {
+            team.run(count); // ends the last rest
+        }
     }
-    const double cpu = processCpuSeconds() - threadCpuSeconds() - workersBefore;
-    EXPECT_EQ(runs.load(), 120);
-    EXPECT_LT(cpu, 0.04);
+    const std::uint64_t restsTaken = team.restsTaken();
+    EXPECT_GE(restsTaken, 40u) << "of 80";
+    EXPECT_LE(restsTaken, 80u);
+    EXPECT_EQ(team.sleepsAfterLongWaits(), longWaitsBefore);
+    for (int pause = 0; pause < 10; ++pause) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(3));
+        team.run(count);
+    }
+    EXPECT_EQ(team.restsTaken(), restsTaken);
+    EXPECT_EQ(runs.load(), 153);
 }
 
 TEST(ThreadTeam, AWorkerThatStartsAJobOnMemberZerosCoreMovesOffIt) {
