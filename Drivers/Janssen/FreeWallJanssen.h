@@ -4,13 +4,14 @@
 /// stays vertical, moves only in x, is pushed by the bed and held by Coulomb friction against the
 /// base (Kernel/Walls/FreeWall.h). It is held still while the bed is poured and released once the
 /// bed has settled; the run ends when the wall has been at rest for free_wall.rest_time or W
-/// reaches free_wall.end_width.
+/// reaches free_wall.end_width (checked once per millisecond of simulated time).
 ///
 ///     FreeWall --config Drivers/Janssen/configs/fast.ini --set free_wall.mass_ratio=0.0625
 
 #include "JanssenBed.h"
 #include "Walls/FreeWall.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace janssen {
@@ -42,7 +43,7 @@ protected:
     bool startStroke() override {
         wall_->setMass(config().get<double>("free_wall.mass_ratio") * particles().totalMass());
         wall_->setHeld(false);
-        restSince_ = time();
+        releaseTime_ = time();
         std::printf(
             "stroke: the free wall (M_w = %.4g kg, friction %.3g on the base) is released at W = %.4g m\n",
             wall_->mass(), wall_->supportFriction(), width());
@@ -50,21 +51,35 @@ protected:
     }
 
     bool strokeStep() override {
-        if (wall_->isMoving()) {
-            restSince_ = time();
+        if (time() - stillSince() >= config().get<double>("free_wall.rest_time")) {
+            return false;
         }
-        const bool resting = time() - restSince_ >= config().get<double>("free_wall.rest_time");
-        return !resting && width() < config().get<double>("free_wall.end_width");
+        // Where the wall will be cannot be foretold (the bed's push changes its speed), so W is
+        // compared with the end only at the stroke's checks, which quiet stretches stop at.
+        return step() % settlingCheckInterval() != 0 || width() < config().get<double>("free_wall.end_width");
+    }
+
+    std::uint64_t strokeStepsWithoutEvent() override {
+        // The rest can end no sooner than rest_time after the wall last moved; a move in between
+        // puts the end later, and the wall notes it (FreeWall::timeLastMoved) in every step.
+        const std::uint64_t beforeRest =
+            stepsSurelyBefore(stillSince() + config().get<double>("free_wall.rest_time"));
+        return std::min(beforeRest, stepsBeforeMultipleOf(settlingCheckInterval()));
     }
 
     void strokeFinished() override {
         wall_->setHeld(true);
-        printForceBalance("free wall at rest");
+        printForceBalance(width() < config().get<double>("free_wall.end_width")
+                              ? "free wall at rest"
+                              : "free wall at the end width");
     }
 
 private:
+    /// Since when the released wall has stood still [s].
+    double stillSince() const { return std::max(releaseTime_, wall_->timeLastMoved()); }
+
     FreeWall* wall_ = nullptr;
-    double restSince_ = 0.0;
+    double releaseTime_ = 0.0;
 };
 
 } // namespace janssen

@@ -96,8 +96,8 @@ void JanssenBed::declareConfig(ConfigSchema& schema) {
     schema.addDouble("free_wall.rest_time", 0.05, "s",
                      "FreeWall: the run ends once the released wall stood still this long",
                      Range::positive());
-    schema.addDouble("free_wall.end_width", 0.25, "m", "FreeWall: the run ends when W reaches this",
-                     Range::positive());
+    schema.addDouble("free_wall.end_width", 0.25, "m",
+                     "FreeWall: the run ends when W reaches this (compared once per ms)", Range::positive());
 }
 
 void JanssenBed::setupInitialConditions() {

@@ -69,6 +69,10 @@ protected:
     /// Prints the force balance F_base + side-wall friction = M g of the current state.
     void printForceBalance(const std::string& when) const;
 
+    /// Steps between two of the run's periodic checks (1 ms of simulated time): whether the bed
+    /// has settled, in filling, and a free wall's end width, in its stroke.
+    std::uint64_t settlingCheckInterval() const;
+
     InfiniteWall& base() { return *base_; }
     InfiniteWall& movingWall() { return *movingWall_; }
     const InfiniteWall& movingWall() const { return *movingWall_; }
@@ -84,8 +88,6 @@ private:
     void fillingStep();
     /// During filling: inserts the next batch when due, and says whether the bed has now settled.
     bool bedHasSettled();
-    /// Steps between two checks of bedHasSettled.
-    std::uint64_t settlingCheckInterval() const;
     /// Steps between two CG profiles (cg.interval), 0 without them.
     std::uint64_t profileInterval();
 

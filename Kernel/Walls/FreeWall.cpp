@@ -44,13 +44,15 @@ void FreeWall::setHeld(bool held) {
 }
 
 void FreeWall::setExtraState(const std::vector<double>& state) {
-    if (state.size() != 2) {
-        throw std::invalid_argument("free wall '" + name() +
-                                    "': expected 2 extra state values (mass, held), got " +
-                                    std::to_string(state.size()));
+    if (state.size() != 2 && state.size() != 3) {
+        throw std::invalid_argument(
+            "free wall '" + name() +
+            "': expected 3 extra state values (mass, held, time last moved) or 2, got " +
+            std::to_string(state.size()));
     }
     setMass(state[0]);
     setHeld(state[1] != 0.0);
+    timeLastMoved_ = state.size() == 3 ? state[2] : 0.0;
 }
 
 double FreeWall::supportLoad() const {
@@ -85,7 +87,10 @@ void FreeWall::kick(double halfTimeStep) {
     velocity_ = newSpeed * normal();
 }
 
-void FreeWall::drift(double /*newTime*/, double timeStep) {
+void FreeWall::drift(double newTime, double timeStep) {
+    if (isMoving()) {
+        timeLastMoved_ = newTime;
+    }
     setState(origin() + timeStep * velocity(), velocity());
 }
 

@@ -35,6 +35,9 @@ public:
     double normalSpeed() const { return normal().dot(velocity()); }
     /// True while the wall slides (its normal speed is not zero).
     bool isMoving() const { return normalSpeed() != 0.0; }
+    /// The end of the last step in which the wall moved [s] (0 until it first moves): how long it
+    /// has stood still, for a driver that does not watch it step by step (quiet stretches).
+    double timeLastMoved() const { return timeLastMoved_; }
     /// The particles' push along the outward normal and the support's normal load, from the last
     /// force evaluation [N].
     double push() const { return normal().dot(force()); }
@@ -44,16 +47,17 @@ public:
     /// Half-step velocity update from the push, the support friction and the mass (velocity Verlet's kick);
     /// a wall that stops within the half step sticks.
     void kick(double halfTimeStep) override;
-    /// Moves the origin by the current velocity over `timeStep`.
+    /// Moves the origin by the current velocity over `timeStep`, and notes `newTime` if it moved.
     void drift(double newTime, double timeStep) override;
     /// A free wall moves with the forces on it.
     bool movesWithTime() const override { return true; }
     /// Its kick uses the push.
     bool movedByItsForce() const override { return true; }
 
-    /// Restart support: {mass, held}.
-    std::vector<double> extraState() const override { return {mass_, held_ ? 1.0 : 0.0}; }
-    /// Restores {mass, held}; throws std::invalid_argument unless exactly two values are given.
+    /// Restart support: {mass, held, timeLastMoved}.
+    std::vector<double> extraState() const override { return {mass_, held_ ? 1.0 : 0.0, timeLastMoved_}; }
+    /// Restores {mass, held, timeLastMoved}, or {mass, held} (files written before timeLastMoved
+    /// was stored; it is then 0); throws std::invalid_argument for any other count.
     void setExtraState(const std::vector<double>& state) override;
 
 private:
@@ -61,6 +65,7 @@ private:
     double supportFriction_;
     Vec3 gravity_;
     bool held_ = false;
+    double timeLastMoved_ = 0.0;
 };
 
 } // namespace janssen

@@ -136,6 +136,24 @@ TEST_F(JanssenDriver, QuietStretchesGiveTheCsvAndTrajectoryOfSingleStepsBitForBi
     }
 }
 
+TEST_F(JanssenDriver, QuietStretchesGiveAFreeWallsRunBitForBit) {
+    // The free wall's stroke takes quiet stretches too: the wall notes in every step when it last
+    // moved, so the earliest end of its rest is known, and W is compared with the end width at the
+    // 1 ms checks only. A light wall that is pushed out and comes to rest, on one and two threads,
+    // and one that the end width stops. The CSV's rows are ten times longer than in the other
+    // tests, so that its samples (every 250 steps) do not end the stretches before the checks
+    // (every 50) and the rest's end falls inside a stretch unless it is foretold.
+    for (const std::string threads : {"1", "2"}) {
+        SCOPED_TRACE(threads + " thread(s)");
+        expectQuietStretchesChangeNothing<FreeWallJanssen>(
+            "free-" + threads, fromBed({"free_wall.mass_ratio=0.0625", "output.csv_interval=0.05",
+                                        "parallel.threads=" + threads}));
+    }
+    expectQuietStretchesChangeNothing<FreeWallJanssen>(
+        "free-end",
+        fromBed({"free_wall.mass_ratio=0.0625", "free_wall.end_width=0.03", "output.csv_interval=0.05"}));
+}
+
 TEST_F(JanssenDriver, HeavyFreeWallStaysLightFreeWallMovesThenStops) {
     // This poured bed pushes on the wall with about 2.3 M_p g (measured), so a wall ten times heavier
     // than the bed is held by its base friction (0.5 x 10 M_p g): it never moves.

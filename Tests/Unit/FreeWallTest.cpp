@@ -79,3 +79,36 @@ TEST(FreeWall, RefusesNonPositiveMass) {
     EXPECT_THROW(FreeWall("free", 0, Vec3(1, 0, 0), Vec3::Zero(), 0.0, 0.5, gravity), std::invalid_argument);
     EXPECT_THROW(FreeWall("free", 0, Vec3(1, 0, 0), Vec3::Zero(), 1.0, -0.1, gravity), std::invalid_argument);
 }
+
+TEST(FreeWall, NotesWhenItLastMovedAndKeepsItInItsRestartState) {
+    // Pushed for 100 steps of 1e-5 s and then left to friction, the wall stops within 0.01 s; the
+    // end of the last step in which it moved is the time it notes, and it keeps it while at rest.
+    const double dt = 1e-5;
+    FreeWall wall("free", 0, Vec3(1, 0, 0), Vec3::Zero(), 0.5, 0.5, gravity);
+    EXPECT_EQ(wall.timeLastMoved(), 0.0);
+    double time = 0.0;
+    double lastSeenMoving = -1.0;
+    for (int s = 1; s <= 2000; ++s) {
+        wall.resetForce();
+        wall.addForce(Vec3(s <= 100 ? 10.0 : 0.0, 0, 0), Vec3::Zero());
+        wall.kick(0.5 * dt);
+        time = s * dt;
+        if (wall.isMoving()) {
+            lastSeenMoving = time; // it moves in this step's drift
+        }
+        wall.drift(time, dt);
+        wall.kick(0.5 * dt);
+    }
+    EXPECT_FALSE(wall.isMoving());
+    EXPECT_GT(lastSeenMoving, 100 * dt);
+    EXPECT_LT(lastSeenMoving, 0.01);
+    EXPECT_EQ(wall.timeLastMoved(), lastSeenMoving);
+    // A restart keeps it; files written before it was stored give 0; other counts are refused.
+    FreeWall restored("free", 0, Vec3(1, 0, 0), Vec3::Zero(), 1.0, 0.5, gravity);
+    restored.setExtraState(wall.extraState());
+    EXPECT_EQ(restored.timeLastMoved(), lastSeenMoving);
+    EXPECT_EQ(restored.mass(), 0.5);
+    restored.setExtraState({0.5, 0.0});
+    EXPECT_EQ(restored.timeLastMoved(), 0.0);
+    EXPECT_THROW(restored.setExtraState({0.5, 0.0, 1.0, 2.0}), std::invalid_argument);
+}
