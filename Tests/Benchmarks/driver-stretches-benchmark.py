@@ -2,11 +2,14 @@
 """Times a Janssen driver's stroke with quiet stretches and with single steps, in turn.
 
     /usr/bin/python3 Tests/Benchmarks/driver-stretches-benchmark.py [--rounds 5] [--threads 1,2]
-        [--end-width 0.035] [--bed FILE]
+        [--end-width 0.035] [--bed FILE] [--driver MovingWall|FreeWall] [--mass-ratio 0.0625]
 
 The README's main job (Drivers/Janssen/configs/main-job.ini: N = 3183, tc = 1e-4 s, dt = 2e-6 s,
 the x = W wall at 0.1 m/s, a CSV row every 5 ms, VTK every 50 ms) from its settled bed, the stroke
-cut short at --end-width (default 0.035 m: 0.1 s, 5e4 steps). Each round runs every thread count
+cut short at --end-width (default 0.035 m: 0.1 s, 5e4 steps). With --driver FreeWall the x = W
+wall is the free wall of --mass-ratio M_w / M_p instead, pushed out by the bed until it rests or
+reaches --end-width; its stroke's steps are read from the time the driver prints at its end. Each
+round runs every thread count
 with time.quiet_stretches=true and =false, one after the other, so that a slow minute of the
 machine falls on both; the table gives each variant's median rate and range over the rounds
 (particle-timesteps per second of the whole command, loading the bed included) and the median of
@@ -28,14 +31,14 @@ import sys
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-DRIVER = os.path.join(ROOT, "build", "release", "Drivers", "Janssen", "MovingWall")
+DRIVERS = os.path.join(ROOT, "build", "release", "Drivers", "Janssen")
 CONFIG = os.path.join(ROOT, "Drivers", "Janssen", "configs", "main-job.ini")
 
 
-def run_driver(output, settings):
+def run_driver(driver, output, settings):
     """Runs the driver; returns its wall-clock seconds and what it printed. Ends the script with the
     driver's error if it fails."""
-    command = [DRIVER, "--config", CONFIG, "--output", output, "--set", "output.progress=false"]
+    command = [os.path.join(DRIVERS, driver), "--config", CONFIG, "--output", output, "--set", "output.progress=false"]
     for setting in settings:
         command += ["--set", setting]
     start = time.perf_counter()
@@ -54,6 +57,15 @@ def loaded_bed(printed):
     return int(found.group(1)), float(found.group(2))
 
 
+def stroke_end_time(printed):
+    """The time at which the free wall's stroke ended, as the driver prints it (the run starts at
+    t = 0 from the bed)."""
+    found = re.search(r"free wall at (?:rest|the end width) at t = (\S+) s", printed)
+    if not found:
+        sys.exit("error: the driver did not say when the free wall's stroke ended:\n" + printed)
+    return float(found.group(1))
+
+
 def csv_rows(path):
     with open(path, encoding="utf-8") as csv:
         return csv.read().splitlines()
@@ -65,6 +77,10 @@ def main():
     parser.add_argument("--threads", default="1,2", help="thread counts, comma-separated (default 1,2)")
     parser.add_argument("--end-width", type=float, default=0.035, help="width the stroke ends at [m]")
     parser.add_argument("--bed", help="a settled bed (default: pour one in build/driver-stretches)")
+    parser.add_argument("--driver", default="MovingWall", choices=["MovingWall", "FreeWall"],
+                        help="the dynamic driver (default MovingWall)")
+    parser.add_argument("--mass-ratio", type=float, default=0.0625,
+                        help="FreeWall: the wall's mass over the bed's (default 0.0625)")
     arguments = parser.parse_args()
     if arguments.rounds < 1:
         sys.exit("error: --rounds must be at least 1")
@@ -76,9 +92,12 @@ def main():
         sys.exit("error: --threads must be between 1 and 256")
     if not (0.0 < arguments.end_width <= 1.0):
         sys.exit("error: --end-width must be in (0, 1] m, wider than the bed")
-    if not os.access(DRIVER, os.X_OK):
-        sys.exit(f"error: {DRIVER} is missing; build with cmake --preset release && "
-                 "cmake --build --preset release")
+    if not (arguments.mass_ratio > 0.0):
+        sys.exit("error: --mass-ratio must be positive")
+    for driver in ("MovingWall", arguments.driver):
+        if not os.access(os.path.join(DRIVERS, driver), os.X_OK):
+            sys.exit(f"error: {os.path.join(DRIVERS, driver)} is missing; build with cmake --preset "
+                     "release && cmake --build --preset release")
 
     work = os.path.join(ROOT, "build", "driver-stretches")
     os.makedirs(work, exist_ok=True)
@@ -87,7 +106,7 @@ def main():
         if arguments.bed:
             sys.exit(f"error: the bed file '{bed}' does not exist")
         print("pouring and settling the main job's bed (once) ...", flush=True)
-        run_driver(os.path.join(work, "bed"), ["wall.end_width=0.02501", "output.vtk_interval=0"])
+        run_driver("MovingWall", os.path.join(work, "bed"), ["wall.end_width=0.02501", "output.vtk_interval=0"])
 
     # The stroke's steps: the wall's travel over its speed times the time step (main-job.ini's),
     # from the width of the bed the first run reports.
@@ -103,18 +122,24 @@ def main():
         for threads in thread_counts:
             seconds = {}
             for stretches in ("true", "false"):
-                output = os.path.join(work, f"threads{threads}-stretches-{stretches}")
-                seconds[stretches], printed = run_driver(output, [
+                output = os.path.join(work, f"{arguments.driver}-threads{threads}-stretches-{stretches}")
+                seconds[stretches], printed = run_driver(arguments.driver, output, [
                     f"fill.bed_file={bed}", f"wall.end_width={arguments.end_width}",
+                    f"free_wall.end_width={arguments.end_width}",
+                    f"free_wall.mass_ratio={arguments.mass_ratio}",
                     f"parallel.threads={threads}", f"time.quiet_stretches={stretches}"])
                 if steps is None:
                     grains, width = loaded_bed(printed)
                     if arguments.end_width <= width:
                         sys.exit(f"error: --end-width {arguments.end_width} m is not wider than the bed "
                                  f"({width} m)")
-                    steps = round((arguments.end_width - width) / (config.getfloat("wall", "velocity") *
-                                                                   time_step))
-            rows = {s: csv_rows(os.path.join(work, f"threads{threads}-stretches-{s}", "main-job.csv"))
+                    if arguments.driver == "FreeWall":
+                        steps = round(stroke_end_time(printed) / time_step)
+                    else:
+                        steps = round((arguments.end_width - width) /
+                                      (config.getfloat("wall", "velocity") * time_step))
+            rows = {s: csv_rows(os.path.join(work, f"{arguments.driver}-threads{threads}-stretches-{s}",
+                                             "main-job.csv"))
                     for s in ("true", "false")}
             if rows["true"] != rows["false"]:
                 print(f"error: the CSV files of {threads} thread(s) differ between stretches and "
@@ -124,7 +149,9 @@ def main():
                 rates.setdefault((threads, stretches), []).append(grains * steps / value)
             ratios[threads].append(seconds["false"] / seconds["true"])
 
-    print(f"\nthe main job's stroke to W = {arguments.end_width} m from its settled bed: {steps} "
+    stroke = (f"stroke to W = {arguments.end_width} m" if arguments.driver == "MovingWall" else
+              f"free wall (M_w / M_p = {arguments.mass_ratio}, end width {arguments.end_width} m)")
+    print(f"\nthe main job's {stroke} from its settled bed: {steps} "
           f"steps of {grains} grains, {arguments.rounds} rounds")
     print("| threads | quiet stretches [particle-timesteps/s] | single steps | stretches / single "
           "(median of the rounds' ratios, range) |")
