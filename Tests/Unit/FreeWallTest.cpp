@@ -86,13 +86,12 @@ TEST(FreeWall, NotesWhenItLastMovedAndKeepsItInItsRestartState) {
     const double dt = 1e-5;
     FreeWall wall("free", 0, Vec3(1, 0, 0), Vec3::Zero(), 0.5, 0.5, gravity);
     EXPECT_EQ(wall.timeLastMoved(), 0.0);
-    double time = 0.0;
     double lastSeenMoving = -1.0;
     for (int s = 1; s <= 2000; ++s) {
         wall.resetForce();
         wall.addForce(Vec3(s <= 100 ? 10.0 : 0.0, 0, 0), Vec3::Zero());
         wall.kick(0.5 * dt);
-        time = s * dt;
+        const double time = s * dt;
         if (wall.isMoving()) {
             lastSeenMoving = time; // it moves in this step's drift
         }
